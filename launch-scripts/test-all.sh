@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Sets up and runs every test of the stack: unit and table tests, recorded-log
+# tests, property tests, CDR checks against rosbags, and the end-to-end tests
+# that start the nodes as separate processes on real DDS (also against Cyclone
+# DDS). Everything that talks DDS runs inside a network namespace of its own
+# with only loopback, so no packet leaves this machine.
+#
+#   launch-scripts/test-all.sh [extra cargo test args]
+#
+# Needs root for the namespace (as on CI). Without it, it says so and runs the
+# DDS tests with participants restricted to 127.0.0.1 instead.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(cd "$here/.." && pwd)
+cd "$repo"
+. "$here/netns.sh"
+
+echo "== setup: system packages"
+need=()
+command -v ip >/dev/null || need+=(iproute2)
+command -v tcpdump >/dev/null || need+=(tcpdump)
+if [ ${#need[@]} -gt 0 ]; then
+  if [ "$(id -u)" = 0 ]; then
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need[@]}" >/dev/null
+  else
+    echo "missing ${need[*]} and not root: install them" >&2
+  fi
+fi
+
+echo "== setup: Python checkers (rosbags, cyclonedds) in .venv"
+bash "$here/setup-python.sh"
+export USV_PYTHON="$repo/.venv/bin/python"
+
+echo "== build (debug, all targets)"
+cargo build --workspace --all-targets --locked
+
+export ROS_DISTRO=jazzy
+export USV_BIN_DIR="$repo/target/debug"
+# Belt and braces inside the namespace; the only protection outside it.
+export USV_DDS_INTERFACES=127.0.0.1
+ns="usvtest$$"
+if [ "$(id -u)" = 0 ] && netns_up "$ns"; then
+  trap 'netns_down "$ns"' EXIT
+  foreign=$(netns_foreign_links "$ns")
+  [ -z "$foreign" ] || { echo "namespace $ns has links besides lo: $foreign" >&2; exit 1; }
+  echo "== tests (inside network namespace $ns: only lo, multicast on)"
+  export USV_NETNS="$ns"
+  ip netns exec "$ns" env "PATH=$PATH" cargo test --workspace --locked "$@"
+else
+  echo "!! cannot create a network namespace here: DDS tests run on the host with participants restricted to 127.0.0.1" >&2
+  cargo test --workspace --locked "$@"
+fi

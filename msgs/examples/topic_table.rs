@@ -1,0 +1,1 @@
+fn main() { print!("{}", usv_msgs::topics::markdown_table()); }

@@ -1,0 +1,185 @@
+//! The one table of the stack's topics: name, message type and QoS.
+//!
+//! Publishers and subscriptions are built from these constants (see
+//! `usv_node::NodeHandle::publisher` / `subscription`), so a topic name is
+//! typed once, and both ends of a topic always ask for the same QoS — with
+//! RustDDS a mismatch delivers nothing and only logs a warning.
+//!
+//! Names without a leading `/` are relative to the vessel namespace
+//! (default `/usv`), so `nav/cg` is `/usv/nav/cg` on the wire (`rt/usv/nav/cg`).
+
+use crate::RosMessage;
+use crate::diagnostic_msgs::DiagnosticArray;
+use crate::sensor_msgs::NavSatFix;
+use crate::usv::*;
+use std::marker::PhantomData;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reliability {
+    BestEffort,
+    Reliable,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Durability {
+    Volatile,
+    TransientLocal,
+}
+
+/// The QoS of a topic. History is always keep-last with `depth`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Qos {
+    pub reliability: Reliability,
+    pub durability: Durability,
+    pub depth: usize,
+}
+
+impl Qos {
+    /// High-rate measurements where only the newest sample matters: a late
+    /// sample is worse than a lost one (ROS 2 `SensorDataQoS`).
+    pub const SENSOR_STREAM: Qos =
+        Qos { reliability: Reliability::BestEffort, durability: Durability::Volatile, depth: 10 };
+    /// Events every one of which matters (raw sentences for the bag, AIS messages).
+    pub const EVENTS: Qos =
+        Qos { reliability: Reliability::Reliable, durability: Durability::Volatile, depth: 200 };
+    /// Low-rate state that a late joiner must receive (plan, alert list, health).
+    /// Kept to depth 1: RustDDS re-sends history to late joiners.
+    pub const LATCHED_STATE: Qos =
+        Qos { reliability: Reliability::Reliable, durability: Durability::TransientLocal, depth: 1 };
+    /// `/diagnostics` as ROS 2's diagnostic_updater publishes it.
+    pub const DIAGNOSTICS: Qos =
+        Qos { reliability: Reliability::Reliable, durability: Durability::Volatile, depth: 10 };
+}
+
+/// A topic of message type `M`.
+pub struct Topic<M> {
+    pub name: &'static str,
+    pub qos: Qos,
+    pub description: &'static str,
+    _type: PhantomData<fn() -> M>,
+}
+
+impl<M> Clone for Topic<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<M> Copy for Topic<M> {}
+
+impl<M: RosMessage> Topic<M> {
+    pub const fn new(name: &'static str, qos: Qos, description: &'static str) -> Topic<M> {
+        Topic { name, qos, description, _type: PhantomData }
+    }
+
+    pub fn info(&self) -> TopicInfo {
+        TopicInfo { name: self.name, qos: self.qos, description: self.description, message: M::type_info() }
+    }
+}
+
+/// A topic with its type erased, for tables, the bag recorder and the README.
+#[derive(Debug, Clone, Copy)]
+pub struct TopicInfo {
+    pub name: &'static str,
+    pub qos: Qos,
+    pub description: &'static str,
+    pub message: crate::TypeInfo,
+}
+
+pub const SENSORS_NMEA: Topic<NmeaSentence> =
+    Topic::new("sensors/nmea", Qos::EVENTS, "every raw line with receive time, source and what became of it");
+pub const SENSORS_GNSS_FIX: Topic<NavSatFix> =
+    Topic::new("sensors/gnss/fix", Qos::SENSOR_STREAM, "antenna position (GGA/GNS/RMC/GLL); covariance from GST");
+pub const SENSORS_GNSS_VELOCITY: Topic<GnssVelocity> =
+    Topic::new("sensors/gnss/velocity", Qos::SENSOR_STREAM, "antenna course and speed over ground (RMC/VTG)");
+pub const SENSORS_HEADING: Topic<Heading> =
+    Topic::new("sensors/heading", Qos::SENSOR_STREAM, "true heading and rate of turn (HDT/THS/HDG/HDM + ROT)");
+pub const SENSORS_WATER_SPEED: Topic<WaterSpeed> =
+    Topic::new("sensors/water_speed", Qos::SENSOR_STREAM, "speed through water and distance run (VHW/VBW/VLW)");
+pub const SENSORS_WIND: Topic<Wind> =
+    Topic::new("sensors/wind", Qos::SENSOR_STREAM, "apparent wind (MWV), true wind (MWD)");
+pub const SENSORS_DEPTH: Topic<Depth> =
+    Topic::new("sensors/depth", Qos::SENSOR_STREAM, "depth below transducer, surface and keel (DPT/DBT)");
+pub const SENSORS_RUDDER: Topic<Rudder> =
+    Topic::new("sensors/rudder", Qos::SENSOR_STREAM, "rudder angle feedback (RSA)");
+pub const SENSORS_CURRENT: Topic<WaterCurrent> =
+    Topic::new("sensors/current", Qos::SENSOR_STREAM, "set and drift reported by an instrument (VDR)");
+pub const SENSORS_AIS: Topic<AisTarget> =
+    Topic::new("sensors/ais", Qos::EVENTS, "decoded AIS messages (!AIVDM/!AIVDO)");
+pub const SENSORS_HEALTH: Topic<SensorHealth> =
+    Topic::new("sensors/health", Qos::LATCHED_STATE, "freshness of every input and sensor stream, 1 Hz");
+pub const NAV_CG: Topic<CgState> =
+    Topic::new("nav/cg", Qos::SENSOR_STREAM, "centre of gravity: position, heading, COG/SOG, drift angle, hull points");
+pub const NAV_CG_FIX: Topic<NavSatFix> =
+    Topic::new("nav/cg/fix", Qos::SENSOR_STREAM, "centre of gravity as NavSatFix, for standard map tools");
+pub const DIAGNOSTICS: Topic<DiagnosticArray> =
+    Topic::new("/diagnostics", Qos::DIAGNOSTICS, "health and counters of every node (absolute name, ROS convention)");
+
+/// Every topic of the stack.
+pub fn all() -> Vec<TopicInfo> {
+    vec![
+        SENSORS_NMEA.info(),
+        SENSORS_GNSS_FIX.info(),
+        SENSORS_GNSS_VELOCITY.info(),
+        SENSORS_HEADING.info(),
+        SENSORS_WATER_SPEED.info(),
+        SENSORS_WIND.info(),
+        SENSORS_DEPTH.info(),
+        SENSORS_RUDDER.info(),
+        SENSORS_CURRENT.info(),
+        SENSORS_AIS.info(),
+        SENSORS_HEALTH.info(),
+        NAV_CG.info(),
+        NAV_CG_FIX.info(),
+        DIAGNOSTICS.info(),
+    ]
+}
+
+/// The topic table as Markdown, for the README (a test keeps the README in step).
+pub fn markdown_table() -> String {
+    let mut out = String::from("| topic | type | QoS | what |\n|---|---|---|---|\n");
+    for t in all() {
+        let qos = format!(
+            "{}, {}, depth {}",
+            match t.qos.reliability {
+                Reliability::BestEffort => "best effort",
+                Reliability::Reliable => "reliable",
+            },
+            match t.qos.durability {
+                Durability::Volatile => "volatile",
+                Durability::TransientLocal => "transient local",
+            },
+            t.qos.depth
+        );
+        out.push_str(&format!("| `{}` | `{}` | {} | {} |\n", t.name, t.message.ros_name(), qos, t.description));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn topic_names_are_unique_and_valid_ros_names() {
+        let all = all();
+        for (i, a) in all.iter().enumerate() {
+            assert!(all[i + 1..].iter().all(|b| b.name != a.name), "{} twice", a.name);
+            let body = a.name.strip_prefix('/').unwrap_or(a.name);
+            for token in body.split('/') {
+                assert!(!token.is_empty() && !token.contains("__"), "{}", a.name);
+                assert!(token.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_'), "{}", a.name);
+                assert!(token.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'), "{}", a.name);
+            }
+        }
+    }
+
+    #[test]
+    fn only_low_rate_state_is_transient_local() {
+        for t in all() {
+            if t.qos.durability == Durability::TransientLocal {
+                assert_eq!(t.qos.depth, 1, "{}: RustDDS re-sends the whole history to late joiners", t.name);
+                assert_eq!(t.qos.reliability, Reliability::Reliable, "{}", t.name);
+            }
+        }
+    }
+}

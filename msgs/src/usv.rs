@@ -1,0 +1,258 @@
+//! `usv_msgs`: the vessel types of this stack. Units, frames and signs of every
+//! field are documented in the `.msg` files (`msgs/msg/`), which are the
+//! source of truth; the structs below follow them field for field.
+
+use crate::builtin_interfaces::Time;
+use crate::std_msgs::Header;
+use serde::{Deserialize, Serialize};
+
+/// `usv_msgs/msg/NmeaSentence`: one raw line as received (`sensors/nmea`).
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct NmeaSentence {
+    pub header: Header,
+    pub source: String,
+    pub seq: u32,
+    pub sentence: String,
+    pub disposition: u8,
+    pub reason: String,
+}
+crate::ros_message!(NmeaSentence, "usv_msgs", "NmeaSentence", "../msg/NmeaSentence.msg", [Header]);
+impl NmeaSentence {
+    pub const DISPOSITION_DECODED: u8 = 0;
+    pub const DISPOSITION_IGNORED: u8 = 1;
+    pub const DISPOSITION_REJECTED: u8 = 2;
+    pub const DISPOSITION_PENDING: u8 = 3;
+}
+
+/// `usv_msgs/msg/GnssVelocity`: antenna velocity over ground (`sensors/gnss/velocity`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct GnssVelocity {
+    pub header: Header,
+    pub seq: u32,
+    pub course_over_ground_rad: f64,
+    pub speed_over_ground_mps: f64,
+    pub velocity_north_mps: f64,
+    pub velocity_east_mps: f64,
+    pub mode: u8,
+}
+crate::ros_message!(GnssVelocity, "usv_msgs", "GnssVelocity", "../msg/GnssVelocity.msg", [Header]);
+impl GnssVelocity {
+    pub const MODE_UNKNOWN: u8 = 0;
+    pub const MODE_AUTONOMOUS: u8 = 1;
+    pub const MODE_DIFFERENTIAL: u8 = 2;
+    pub const MODE_ESTIMATED: u8 = 3;
+    pub const MODE_RTK_FIXED: u8 = 4;
+    pub const MODE_RTK_FLOAT: u8 = 5;
+    pub const MODE_PRECISE: u8 = 6;
+    pub const MODE_MANUAL: u8 = 7;
+    pub const MODE_SIMULATOR: u8 = 8;
+}
+
+/// `usv_msgs/msg/Heading`: true heading and rate of turn (`sensors/heading`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Heading {
+    pub header: Header,
+    pub seq: u32,
+    pub heading_rad: f64,
+    pub raw_heading_rad: f64,
+    pub correction_rad: f64,
+    pub reference: u8,
+    pub source_sentence: u8,
+    pub rate_of_turn_radps: f64,
+    pub rate_of_turn_valid: bool,
+}
+crate::ros_message!(Heading, "usv_msgs", "Heading", "../msg/Heading.msg", [Header]);
+impl Heading {
+    pub const REFERENCE_TRUE: u8 = 0;
+    pub const REFERENCE_MAGNETIC: u8 = 1;
+    pub const SOURCE_HDT: u8 = 0;
+    pub const SOURCE_THS: u8 = 1;
+    pub const SOURCE_HDG: u8 = 2;
+    pub const SOURCE_HDM: u8 = 3;
+}
+
+/// `usv_msgs/msg/WaterSpeed`: log speed and distance (`sensors/water_speed`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct WaterSpeed {
+    pub header: Header,
+    pub seq: u32,
+    pub longitudinal_mps: f64,
+    pub transverse_mps: f64,
+    pub transverse_valid: bool,
+    pub source_sentence: u8,
+    pub total_distance_m: f64,
+    pub trip_distance_m: f64,
+    pub distance_valid: bool,
+}
+crate::ros_message!(WaterSpeed, "usv_msgs", "WaterSpeed", "../msg/WaterSpeed.msg", [Header]);
+impl WaterSpeed {
+    pub const SOURCE_VHW: u8 = 0;
+    pub const SOURCE_VBW: u8 = 1;
+}
+
+/// `usv_msgs/msg/Wind` (`sensors/wind`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Wind {
+    pub header: Header,
+    pub seq: u32,
+    pub direction_rad: f64,
+    pub speed_mps: f64,
+    pub reference: u8,
+}
+crate::ros_message!(Wind, "usv_msgs", "Wind", "../msg/Wind.msg", [Header]);
+impl Wind {
+    pub const REFERENCE_APPARENT: u8 = 0;
+    pub const REFERENCE_THEORETICAL: u8 = 1;
+    pub const REFERENCE_TRUE_NORTH: u8 = 2;
+}
+
+/// `usv_msgs/msg/Depth` (`sensors/depth`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Depth {
+    pub header: Header,
+    pub seq: u32,
+    pub below_transducer_m: f64,
+    pub below_surface_m: f64,
+    pub below_surface_valid: bool,
+    pub below_keel_m: f64,
+    pub below_keel_valid: bool,
+    pub source_sentence: u8,
+}
+crate::ros_message!(Depth, "usv_msgs", "Depth", "../msg/Depth.msg", [Header]);
+impl Depth {
+    pub const SOURCE_DPT: u8 = 0;
+    pub const SOURCE_DBT: u8 = 1;
+}
+
+/// `usv_msgs/msg/Rudder`: rudder angle feedback (`sensors/rudder`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Rudder {
+    pub header: Header,
+    pub seq: u32,
+    pub starboard_rad: f64,
+    pub starboard_valid: bool,
+    pub port_rad: f64,
+    pub port_valid: bool,
+}
+crate::ros_message!(Rudder, "usv_msgs", "Rudder", "../msg/Rudder.msg", [Header]);
+
+/// `usv_msgs/msg/WaterCurrent`: set and drift from an instrument (`sensors/current`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct WaterCurrent {
+    pub header: Header,
+    pub seq: u32,
+    pub set_rad: f64,
+    pub drift_mps: f64,
+}
+crate::ros_message!(WaterCurrent, "usv_msgs", "WaterCurrent", "../msg/WaterCurrent.msg", [Header]);
+
+/// `usv_msgs/msg/AisTarget`: one decoded AIS message (`sensors/ais`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct AisTarget {
+    pub header: Header,
+    pub seq: u32,
+    pub message_type: u8,
+    pub mmsi: u32,
+    pub own_ship: bool,
+    pub channel: String,
+    pub position_valid: bool,
+    pub latitude_rad: f64,
+    pub longitude_rad: f64,
+    pub position_accuracy_high: bool,
+    pub speed_over_ground_valid: bool,
+    pub speed_over_ground_mps: f64,
+    pub course_over_ground_valid: bool,
+    pub course_over_ground_rad: f64,
+    pub heading_valid: bool,
+    pub heading_rad: f64,
+    pub rate_of_turn_valid: bool,
+    pub rate_of_turn_radps: f64,
+    pub navigation_status: u8,
+    pub static_valid: bool,
+    pub name: String,
+    pub call_sign: String,
+    pub imo_number: u32,
+    pub ship_type: u8,
+    pub to_bow_m: u16,
+    pub to_stern_m: u16,
+    pub to_port_m: u16,
+    pub to_starboard_m: u16,
+    pub draught_m: f64,
+    pub destination: String,
+}
+crate::ros_message!(AisTarget, "usv_msgs", "AisTarget", "../msg/AisTarget.msg", [Header]);
+
+/// `usv_msgs/msg/SensorStream`: health of one input or stream.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SensorStream {
+    pub name: String,
+    pub last_received: Time,
+    pub age_s: f64,
+    pub stale: bool,
+    pub received_count: u64,
+    pub rejected_count: u64,
+}
+crate::ros_message!(SensorStream, "usv_msgs", "SensorStream", "../msg/SensorStream.msg", [Time]);
+
+/// `usv_msgs/msg/SensorHealth` (`sensors/health`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SensorHealth {
+    pub header: Header,
+    pub inputs: Vec<SensorStream>,
+    pub streams: Vec<SensorStream>,
+}
+crate::ros_message!(SensorHealth, "usv_msgs", "SensorHealth", "../msg/SensorHealth.msg", [Header, SensorStream]);
+
+/// `usv_msgs/msg/HullPoint`: a named hull point reduced like the CG.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct HullPoint {
+    pub name: String,
+    pub offset_body_m: [f64; 3],
+    pub latitude_rad: f64,
+    pub longitude_rad: f64,
+    pub altitude_m: f64,
+}
+crate::ros_message!(HullPoint, "usv_msgs", "HullPoint", "../msg/HullPoint.msg", []);
+
+/// `usv_msgs/msg/CgState`: the ship's centre of gravity (`nav/cg`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct CgState {
+    pub header: Header,
+    pub seq: u32,
+    pub latitude_rad: f64,
+    pub longitude_rad: f64,
+    pub altitude_m: f64,
+    pub position_covariance: [f64; 9],
+    pub position_covariance_type: u8,
+    pub fix_status: i8,
+    pub heading_rad: f64,
+    pub heading_age_s: f64,
+    pub rate_of_turn_radps: f64,
+    pub rate_of_turn_valid: bool,
+    pub course_over_ground_rad: f64,
+    pub speed_over_ground_mps: f64,
+    pub velocity_valid: bool,
+    pub drift_angle_rad: f64,
+    pub hull_points: Vec<HullPoint>,
+}
+crate::ros_message!(CgState, "usv_msgs", "CgState", "../msg/CgState.msg", [Header, HullPoint]);
+
+/// Every `usv_msgs` type, for tests that check the `.msg` files and the build list.
+pub fn all_types() -> Vec<crate::TypeInfo> {
+    use crate::RosMessage;
+    vec![
+        AisTarget::type_info(),
+        CgState::type_info(),
+        Depth::type_info(),
+        GnssVelocity::type_info(),
+        Heading::type_info(),
+        HullPoint::type_info(),
+        NmeaSentence::type_info(),
+        Rudder::type_info(),
+        SensorHealth::type_info(),
+        SensorStream::type_info(),
+        WaterCurrent::type_info(),
+        WaterSpeed::type_info(),
+        Wind::type_info(),
+    ]
+}
