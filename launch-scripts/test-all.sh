@@ -31,6 +31,10 @@ echo "== setup: Python checkers (rosbags, cyclonedds) in .venv"
 bash "$here/setup-python.sh"
 export USV_PYTHON="$repo/.venv/bin/python"
 
+echo "== lint: rustfmt, clippy (warnings are errors)"
+cargo fmt --all --check
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
 echo "== build (debug, all targets)"
 cargo build --workspace --all-targets --locked
 

@@ -57,13 +57,16 @@ fn cyclone_dds_reads_cg_fixes_by_ros_type_name() {
         assert!((44.06..44.08).contains(&lat) && (-121.32..-121.30).contains(&lon), "{s}");
         let sec = s["header"]["stamp"]["sec"].as_i64().expect("sec");
         let nsec = s["header"]["stamp"]["nanosec"].as_i64().expect("nanosec");
-        if let Some(r) = rust.iter().find(|r| i64::from(r.header.stamp.sec) == sec && i64::from(r.header.stamp.nanosec) == nsec) {
+        if let Some(r) =
+            rust.iter().find(|r| i64::from(r.header.stamp.sec) == sec && i64::from(r.header.stamp.nanosec) == nsec)
+        {
             matched += 1;
             assert_eq!(r.latitude, lat, "Cyclone and RustDDS disagree on the latitude");
             assert_eq!(r.longitude, lon);
             assert_eq!(r.altitude, s["altitude"].as_f64().expect("altitude"));
             assert_eq!(s["header"]["frame_id"].as_str(), Some(r.header.frame_id.as_str()));
-            let cov: Vec<f64> = s["position_covariance"].as_array().expect("cov").iter().filter_map(|v| v.as_f64()).collect();
+            let cov: Vec<f64> =
+                s["position_covariance"].as_array().expect("cov").iter().filter_map(|v| v.as_f64()).collect();
             assert_eq!(cov, r.position_covariance.to_vec());
         }
     }

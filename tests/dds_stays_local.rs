@@ -61,13 +61,12 @@ fn rtps_packets_on_veth(ns: &str, restrict: bool, dir: &std::path::Path, tag: &s
         .spawn()
         .expect("tcpdump (apt-get install tcpdump)");
     std::thread::sleep(Duration::from_millis(800));
-    let env: Vec<(&str, &str)> = vec![
-        ("USV_DDS_INTERFACES", if restrict { "127.0.0.1" } else { "<unset>" }),
-        ("USV_TEST_TAG", tag),
-    ];
+    let env: Vec<(&str, &str)> =
+        vec![("USV_DDS_INTERFACES", if restrict { "127.0.0.1" } else { "<unset>" }), ("USV_TEST_TAG", tag)];
     let domain = unique_domain();
     {
-        let _bridge = NodeProcess::start_in(Some(ns), "sensor-bridge", &["--input", "udp://127.0.0.1:0"], domain, dir, &env);
+        let _bridge =
+            NodeProcess::start_in(Some(ns), "sensor-bridge", &["--input", "udp://127.0.0.1:0"], domain, dir, &env);
         let _reducer = NodeProcess::start_in(Some(ns), "cg-reducer", &[], domain, dir, &env);
         std::thread::sleep(Duration::from_secs(5));
     }
@@ -94,7 +93,10 @@ fn participants_restricted_to_loopback_send_nothing_on_other_interfaces() {
     let dir = test_dir("dds_stays_local");
 
     let leaked = rtps_packets_on_veth(&pair.a, false, &dir, "unrestricted");
-    assert!(leaked > 0, "control run: an unrestricted participant should announce itself on the veth; the capture saw nothing, so it proves nothing");
+    assert!(
+        leaked > 0,
+        "control run: an unrestricted participant should announce itself on the veth; the capture saw nothing, so it proves nothing"
+    );
 
     let restricted = rtps_packets_on_veth(&pair.a, true, &dir, "restricted");
     assert_eq!(restricted, 0, "participants restricted to 127.0.0.1 sent {restricted} RTPS packets on the veth");

@@ -10,10 +10,7 @@ fn readme() -> String {
 #[test]
 fn readme_topic_table_is_the_topic_table() {
     let table = usv_msgs::topics::markdown_table();
-    assert!(
-        readme().contains(&table),
-        "README.md's topic table is out of date; replace it with:\n{table}"
-    );
+    assert!(readme().contains(&table), "README.md's topic table is out of date; replace it with:\n{table}");
 }
 
 #[test]

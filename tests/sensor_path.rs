@@ -58,7 +58,8 @@ fn recorded_log_over_udp_gives_cg_fixes_with_the_lever_arm_applied() {
     let cg_navsat = Listener::start(topics::NAV_CG_FIX, domain, "/usv");
     let diagnostics = Listener::start(topics::DIAGNOSTICS, domain, "/usv");
 
-    let mut reducer = NodeProcess::start("cg-reducer", &["--params-file", params.to_str().unwrap_or_default()], domain, &dir);
+    let mut reducer =
+        NodeProcess::start("cg-reducer", &["--params-file", params.to_str().unwrap_or_default()], domain, &dir);
     let input = format!("udp://127.0.0.1:{port}");
     let mut bridge = NodeProcess::start("sensor-bridge", &["--input", &input], domain, &dir);
 
@@ -134,6 +135,11 @@ fn recorded_log_over_udp_gives_cg_fixes_with_the_lever_arm_applied() {
     // SIGTERM ends both cleanly.
     for node in [&mut bridge, &mut reducer] {
         let status = node.stop(Duration::from_secs(5));
-        assert!(matches!(status, Some(s) if s.success()), "{} did not exit cleanly: {status:?}\n{}", node.name, node.log_text());
+        assert!(
+            matches!(status, Some(s) if s.success()),
+            "{} did not exit cleanly: {status:?}\n{}",
+            node.name,
+            node.log_text()
+        );
     }
 }

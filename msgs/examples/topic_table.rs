@@ -1,1 +1,3 @@
-fn main() { print!("{}", usv_msgs::topics::markdown_table()); }
+fn main() {
+    print!("{}", usv_msgs::topics::markdown_table());
+}

@@ -9,6 +9,9 @@ std_msgs/Header header
 uint32 seq
 
 # Course over ground [rad], true, clockwise from true north, in [0, 2*pi).
+# Meaningless at very low speed; 0 when the receiver blanks it at zero speed.
+# (A receiver that blanks the course at a non-zero speed gives no vector, and
+# then no GnssVelocity is published.)
 float64 course_over_ground_rad
 
 # Speed over ground [m/s], >= 0.

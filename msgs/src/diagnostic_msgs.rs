@@ -28,7 +28,13 @@ pub struct DiagnosticStatus {
     pub values: Vec<KeyValue>,
 }
 
-crate::ros_message!(DiagnosticStatus, "diagnostic_msgs", "DiagnosticStatus", "../std/diagnostic_msgs/msg/DiagnosticStatus.msg", [KeyValue]);
+crate::ros_message!(
+    DiagnosticStatus,
+    "diagnostic_msgs",
+    "DiagnosticStatus",
+    "../std/diagnostic_msgs/msg/DiagnosticStatus.msg",
+    [KeyValue]
+);
 
 impl DiagnosticStatus {
     pub const OK: u8 = 0;
@@ -44,4 +50,10 @@ pub struct DiagnosticArray {
     pub status: Vec<DiagnosticStatus>,
 }
 
-crate::ros_message!(DiagnosticArray, "diagnostic_msgs", "DiagnosticArray", "../std/diagnostic_msgs/msg/DiagnosticArray.msg", [Header, DiagnosticStatus]);
+crate::ros_message!(
+    DiagnosticArray,
+    "diagnostic_msgs",
+    "DiagnosticArray",
+    "../std/diagnostic_msgs/msg/DiagnosticArray.msg",
+    [Header, DiagnosticStatus]
+);

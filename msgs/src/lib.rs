@@ -27,9 +27,7 @@ use serde::{Serialize, de::DeserializeOwned};
 /// Tying the Rust type to its ROS type name here (instead of passing the name
 /// next to the type at each publisher) means a publisher cannot announce one
 /// type and send another.
-pub trait RosMessage:
-    Serialize + DeserializeOwned + Clone + std::fmt::Debug + Send + Sync + 'static
-{
+pub trait RosMessage: Serialize + DeserializeOwned + Clone + std::fmt::Debug + Send + Sync + 'static {
     /// ROS 2 package, e.g. `sensor_msgs`.
     const PACKAGE: &'static str;
     /// Type name within the package, e.g. `NavSatFix`.
@@ -74,10 +72,7 @@ impl TypeInfo {
     pub fn transitive_dependencies(&self) -> Vec<TypeInfo> {
         fn walk(t: &TypeInfo, seen: &mut Vec<TypeInfo>) {
             for dep in (t.dependencies)() {
-                if !seen
-                    .iter()
-                    .any(|s| s.package == dep.package && s.name == dep.name)
-                {
+                if !seen.iter().any(|s| s.package == dep.package && s.name == dep.name) {
                     seen.push(dep);
                     walk(&dep, seen);
                 }

@@ -44,7 +44,13 @@ pub struct NavSatFix {
     pub position_covariance_type: u8,
 }
 
-crate::ros_message!(NavSatFix, "sensor_msgs", "NavSatFix", "../std/sensor_msgs/msg/NavSatFix.msg", [Header, NavSatStatus]);
+crate::ros_message!(
+    NavSatFix,
+    "sensor_msgs",
+    "NavSatFix",
+    "../std/sensor_msgs/msg/NavSatFix.msg",
+    [Header, NavSatStatus]
+);
 
 impl NavSatFix {
     pub const COVARIANCE_TYPE_UNKNOWN: u8 = 0;

@@ -40,8 +40,7 @@ impl Qos {
     pub const SENSOR_STREAM: Qos =
         Qos { reliability: Reliability::BestEffort, durability: Durability::Volatile, depth: 10 };
     /// Events every one of which matters (raw sentences for the bag, AIS messages).
-    pub const EVENTS: Qos =
-        Qos { reliability: Reliability::Reliable, durability: Durability::Volatile, depth: 200 };
+    pub const EVENTS: Qos = Qos { reliability: Reliability::Reliable, durability: Durability::Volatile, depth: 200 };
     /// Low-rate state that a late joiner must receive (plan, alert list, health).
     /// Kept to depth 1: RustDDS re-sends history to late joiners.
     pub const LATCHED_STATE: Qos =

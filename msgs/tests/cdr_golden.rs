@@ -93,14 +93,7 @@ fn hull_point(name: &str, offset: [f64; 3], lat: f64, lon: f64, alt: f64) -> Hul
 }
 
 fn stream(name: &str, last: Time, age_s: f64, stale: bool, rx: u64, rej: u64) -> SensorStream {
-    SensorStream {
-        name: name.into(),
-        last_received: last,
-        age_s,
-        stale,
-        received_count: rx,
-        rejected_count: rej,
-    }
+    SensorStream { name: name.into(), last_received: last, age_s, stale, received_count: rx, rejected_count: rej }
 }
 
 fn samples() -> Cases {
@@ -163,11 +156,7 @@ fn samples() -> Cases {
         name: "sensor_bridge: gnss".into(),
         message: "no fix for 3.2 s".into(),
         hardware_id: "".into(),
-        values: vec![
-            KeyValue::new("lines", 123_456),
-            KeyValue::new("empty value", ""),
-            KeyValue::new("Ω", "ü"),
-        ],
+        values: vec![KeyValue::new("lines", 123_456), KeyValue::new("empty value", ""), KeyValue::new("Ω", "ü")],
     };
     let reducer = DiagnosticStatus {
         level: DiagnosticStatus::STALE,
@@ -302,10 +291,7 @@ fn samples() -> Cases {
     );
     c.add("default", Rudder::default());
 
-    c.add(
-        "set and drift",
-        WaterCurrent { header: header(16, 26, ""), seq: 9, set_rad: 3.5, drift_mps: 0.75 },
-    );
+    c.add("set and drift", WaterCurrent { header: header(16, 26, ""), seq: 9, set_rad: 3.5, drift_mps: 0.75 });
     c.add("default", WaterCurrent::default());
 
     c.add(
@@ -326,7 +312,7 @@ fn samples() -> Cases {
             course_over_ground_valid: false,
             course_over_ground_rad: 0.0,
             heading_valid: true,
-            heading_rad: 3.14,
+            heading_rad: 3.25,
             rate_of_turn_valid: true,
             rate_of_turn_radps: -0.05,
             navigation_status: 15,

@@ -91,11 +91,15 @@ impl MsgType {
             None => (head, None),
         };
         let ok_name = |s: &str| {
-            !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !s.starts_with(|c: char| c.is_ascii_digit())
+            !s.is_empty()
+                && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                && !s.starts_with(|c: char| c.is_ascii_digit())
         };
         let valid = BASE_TYPES.contains(&base)
             || match base.split_once('/') {
-                Some((pkg, name)) => ok_name(pkg) && ok_name(name) && name.starts_with(|c: char| c.is_ascii_uppercase()),
+                Some((pkg, name)) => {
+                    ok_name(pkg) && ok_name(name) && name.starts_with(|c: char| c.is_ascii_uppercase())
+                }
                 None => ok_name(base) && base.starts_with(|c: char| c.is_ascii_uppercase()),
             };
         if !valid {
@@ -204,10 +208,10 @@ impl MsgFile {
     fn nested_types(&self) -> Vec<String> {
         let mut out: Vec<String> = Vec::new();
         for f in self.fields() {
-            if let Some(n) = f.typ.nested(&self.package) {
-                if !out.contains(&n) {
-                    out.push(n);
-                }
+            if let Some(n) = f.typ.nested(&self.package)
+                && !out.contains(&n)
+            {
+                out.push(n);
             }
         }
         out
@@ -310,7 +314,8 @@ fn usv_files() -> Vec<MsgFile> {
 fn std_files() -> Vec<MsgFile> {
     let mut out = Vec::new();
     let std = msgs_dir().join("std");
-    let mut pkgs: Vec<PathBuf> = std::fs::read_dir(&std).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_dir()).collect();
+    let mut pkgs: Vec<PathBuf> =
+        std::fs::read_dir(&std).unwrap().map(|e| e.unwrap().path()).filter(|p| p.is_dir()).collect();
     pkgs.sort();
     for pkg in pkgs {
         let name = pkg.file_name().unwrap().to_str().unwrap().to_owned();
@@ -384,8 +389,10 @@ fn cmake_lists_exactly_the_msg_files() {
             problems.push(format!("CMakeLists.txt lists {f}, not a msg/*.msg (no srv/action in this package)"));
         }
     }
-    let on_disk: BTreeSet<String> =
-        files_in(&msgs_dir().join("msg"), "msg").iter().map(|p| format!("msg/{}", p.file_name().unwrap().to_str().unwrap())).collect();
+    let on_disk: BTreeSet<String> = files_in(&msgs_dir().join("msg"), "msg")
+        .iter()
+        .map(|p| format!("msg/{}", p.file_name().unwrap().to_str().unwrap()))
+        .collect();
     for f in on_disk.difference(&seen.iter().map(|s| s.to_string()).collect()) {
         problems.push(format!("{f} is not in CMakeLists.txt rosidl_generate_interfaces"));
     }
@@ -466,8 +473,11 @@ fn every_msg_file_is_a_type_with_that_definition() {
 #[test]
 fn dependencies_are_the_nested_types() {
     let mut problems = Vec::new();
-    let types: BTreeMap<String, TypeInfo> =
-        usv_msgs::usv::all_types().into_iter().chain(std_types()).map(|t| (format!("{}/{}", t.package, t.name), t)).collect();
+    let types: BTreeMap<String, TypeInfo> = usv_msgs::usv::all_types()
+        .into_iter()
+        .chain(std_types())
+        .map(|t| (format!("{}/{}", t.package, t.name), t))
+        .collect();
     for f in all_files() {
         let key = format!("{}/{}", f.package, f.name);
         let Some(t) = types.get(&key) else { continue }; // reported by every_msg_file_is_a_type...
@@ -497,10 +507,10 @@ fn dependencies_are_the_nested_types() {
 /// same paragraph (no blank line between). Another field's trailing comment
 /// does not count: it documents that field.
 fn is_documented(lines: &[Line], index: usize) -> bool {
-    if let Line::Field(f) = &lines[index] {
-        if f.comment.is_some() {
-            return true;
-        }
+    if let Line::Field(f) = &lines[index]
+        && f.comment.is_some()
+    {
+        return true;
     }
     for l in lines[..index].iter().rev() {
         match l {
@@ -518,10 +528,10 @@ fn every_field_is_documented() {
     let mut undocumented = Vec::new();
     for f in usv_files() {
         for (i, l) in f.lines.iter().enumerate() {
-            if let Line::Field(field) = l {
-                if !is_documented(&f.lines, i) {
-                    undocumented.push((f.name.clone(), field.name.clone(), format!("{}:{}", f.path.display(), field.line)));
-                }
+            if let Line::Field(field) = l
+                && !is_documented(&f.lines, i)
+            {
+                undocumented.push((f.name.clone(), field.name.clone(), format!("{}:{}", f.path.display(), field.line)));
             }
         }
     }
@@ -537,7 +547,10 @@ fn every_field_is_documented() {
         }
     }
     if !undocumented.is_empty() {
-        println!("known undocumented fields: {:?}", undocumented.iter().map(|(f, n, _)| format!("{f}.{n}")).collect::<Vec<_>>());
+        println!(
+            "known undocumented fields: {:?}",
+            undocumented.iter().map(|(f, n, _)| format!("{f}.{n}")).collect::<Vec<_>>()
+        );
     }
     report("documentation", problems);
 }
@@ -571,7 +584,8 @@ fn float_fields_have_a_unit_suffix() {
     }
     for (t, n, _) in FLOAT_NAME_ALLOWED {
         if !allowed_used.contains(&(*t, *n)) {
-            problems.push(format!("FLOAT_NAME_ALLOWED names {t}.{n}, which is no float field without a suffix: delete it"));
+            problems
+                .push(format!("FLOAT_NAME_ALLOWED names {t}.{n}, which is no float field without a suffix: delete it"));
         }
     }
     report("unit suffixes", problems);
@@ -718,12 +732,9 @@ fn parse_msg_value(typ: &str, text: &str) -> Result<Val, String> {
             Ok(Val::Str(unq.to_owned()))
         }
         _ => {
-            let v: i128 = if let Some(h) = text.strip_prefix("0x") {
-                i128::from_str_radix(h, 16)
-            } else {
-                text.parse()
-            }
-            .map_err(|_| format!("bad integer {text:?}"))?;
+            let v: i128 =
+                if let Some(h) = text.strip_prefix("0x") { i128::from_str_radix(h, 16) } else { text.parse() }
+                    .map_err(|_| format!("bad integer {text:?}"))?;
             Ok(Val::Int(v))
         }
     }
@@ -769,7 +780,8 @@ fn constants_equal_the_rust_consts() {
     let mut problems = Vec::new();
 
     // The table covers every primitive const of the message types' impls.
-    let tabled: BTreeSet<(String, String)> = table.iter().map(|c| (c.rust_owner.to_owned(), c.name.to_owned())).collect();
+    let tabled: BTreeSet<(String, String)> =
+        table.iter().map(|c| (c.rust_owner.to_owned(), c.name.to_owned())).collect();
     let scanned = scanned_rust_constants();
     for (owner, name) in scanned.difference(&tabled) {
         problems.push(format!(
@@ -794,7 +806,10 @@ fn constants_equal_the_rust_consts() {
                 problems.push(format!("{at}: constant {} twice", mc.name));
             }
             let Some(rc) = ours.iter().find(|c| c.name == mc.name) else {
-                problems.push(format!("{at}: {} {} = {} has no Rust const {}::{}", mc.typ, mc.name, mc.value, key, mc.name));
+                problems.push(format!(
+                    "{at}: {} {} = {} has no Rust const {}::{}",
+                    mc.typ, mc.name, mc.value, key, mc.name
+                ));
                 continue;
             };
             match rust_const_type(&mc.typ) {
@@ -817,7 +832,13 @@ fn constants_equal_the_rust_consts() {
         }
         for rc in &ours {
             if !seen.contains(rc.name) {
-                problems.push(format!("{}::{} = {:?} is not a constant of {}", rc.rust_owner, rc.name, rc.value, f.path.display()));
+                problems.push(format!(
+                    "{}::{} = {:?} is not a constant of {}",
+                    rc.rust_owner,
+                    rc.name,
+                    rc.value,
+                    f.path.display()
+                ));
             }
         }
     }
@@ -838,10 +859,13 @@ fn ros_message_invocations() -> BTreeMap<String, String> {
     let mut out = BTreeMap::new();
     for path in files_in(&msgs_dir().join("src"), "rs") {
         let text = std::fs::read_to_string(&path).unwrap();
-        for line in text.lines() {
-            let Some(rest) = line.trim().strip_prefix("crate::ros_message!(") else { continue };
-            let args: Vec<&str> = rest.split(',').map(|a| a.trim().trim_matches('"')).collect();
-            assert!(args.len() >= 4, "{}: cannot read {line:?}", path.display());
+        // rustfmt spreads long invocations over several lines: read each
+        // invocation up to its closing `);` as one piece of text.
+        for (start, _) in text.match_indices("crate::ros_message!(") {
+            let rest = &text[start + "crate::ros_message!(".len()..];
+            let body = rest.split(");").next().unwrap_or(rest);
+            let args: Vec<&str> = body.split(',').map(|a| a.trim().trim_matches('"')).collect();
+            assert!(args.len() >= 4, "{}: cannot read ros_message!({body})", path.display());
             out.insert(format!("{}/{}", args[1], args[2]), args[0].to_owned());
         }
     }
@@ -871,7 +895,8 @@ fn rust_structs() -> BTreeMap<String, RustStruct> {
                 continue;
             }
             let decl = t.strip_prefix("pub ").unwrap_or(t);
-            let (name, ty) = decl.split_once(':').unwrap_or_else(|| panic!("{}: cannot read field {t:?}", path.display()));
+            let (name, ty) =
+                decl.split_once(':').unwrap_or_else(|| panic!("{}: cannot read field {t:?}", path.display()));
             let ty: String = ty.trim().trim_end_matches(',').chars().filter(|c| !c.is_whitespace()).collect();
             current.as_mut().unwrap().1.push((name.trim().to_owned(), ty));
         }
@@ -887,17 +912,21 @@ fn rust_structs_have_the_msg_fields() {
     for f in all_files() {
         let key = format!("{}/{}", f.package, f.name);
         let Some(ident) = invocations.get(&key) else {
-            problems.push(format!("{}: no ros_message!(.., \"{}\", \"{}\", ..) in msgs/src", f.path.display(), f.package, f.name));
+            problems.push(format!(
+                "{}: no ros_message!(.., \"{}\", \"{}\", ..) in msgs/src",
+                f.path.display(),
+                f.package,
+                f.name
+            ));
             continue;
         };
         let Some(s) = structs.get(ident) else {
             problems.push(format!("{key}: struct {ident} not found in msgs/src"));
             continue;
         };
-        let want: Vec<(String, Result<String, String>)> = f.fields().map(|fl| (fl.name.clone(), fl.typ.rust_type())).collect();
-        if want.len() != s.fields.len()
-            || want.iter().zip(&s.fields).any(|((wn, _), (gn, _))| wn != gn)
-        {
+        let want: Vec<(String, Result<String, String>)> =
+            f.fields().map(|fl| (fl.name.clone(), fl.typ.rust_type())).collect();
+        if want.len() != s.fields.len() || want.iter().zip(&s.fields).any(|((wn, _), (gn, _))| wn != gn) {
             problems.push(format!(
                 "{key}: struct {ident} ({}) fields {:?} differ from {} fields {:?}",
                 s.file.display(),
@@ -943,16 +972,37 @@ fn msg_parser_reads_what_it_must() {
     let f = parse_msg(&msgs_dir().join("std/diagnostic_msgs/msg/DiagnosticStatus.msg"), "diagnostic_msgs");
     let consts: Vec<(String, String)> = f.constants().map(|c| (c.name.clone(), c.value.clone())).collect();
     assert_eq!(consts[0], ("OK".to_owned(), "0".to_owned()));
-    assert_eq!(f.fields().map(|f| f.name.as_str()).collect::<Vec<_>>(), ["level", "name", "message", "hardware_id", "values"]);
+    assert_eq!(
+        f.fields().map(|f| f.name.as_str()).collect::<Vec<_>>(),
+        ["level", "name", "message", "hardware_id", "values"]
+    );
     let f = parse_msg(&msgs_dir().join("std/sensor_msgs/msg/NavSatStatus.msg"), "sensor_msgs");
     assert!(f.constants().any(|c| c.name == "STATUS_NO_FIX" && c.value == "-1"));
     // Documentation rule on a synthetic file.
     let lines = vec![
         Line::Comment,
-        Line::Field(Field { line: 2, typ: MsgType::parse("uint8").unwrap(), type_text: "uint8".into(), name: "a".into(), comment: None }),
+        Line::Field(Field {
+            line: 2,
+            typ: MsgType::parse("uint8").unwrap(),
+            type_text: "uint8".into(),
+            name: "a".into(),
+            comment: None,
+        }),
         Line::Blank,
-        Line::Field(Field { line: 4, typ: MsgType::parse("uint8").unwrap(), type_text: "uint8".into(), name: "b".into(), comment: Some("x".into()) }),
-        Line::Field(Field { line: 5, typ: MsgType::parse("uint8").unwrap(), type_text: "uint8".into(), name: "c".into(), comment: None }),
+        Line::Field(Field {
+            line: 4,
+            typ: MsgType::parse("uint8").unwrap(),
+            type_text: "uint8".into(),
+            name: "b".into(),
+            comment: Some("x".into()),
+        }),
+        Line::Field(Field {
+            line: 5,
+            typ: MsgType::parse("uint8").unwrap(),
+            type_text: "uint8".into(),
+            name: "c".into(),
+            comment: None,
+        }),
     ];
     assert!(is_documented(&lines, 1));
     assert!(is_documented(&lines, 3));

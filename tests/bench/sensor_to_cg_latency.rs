@@ -57,7 +57,8 @@ fn run_echo(port: u16) {
 
 fn udp_echo_baseline(n: usize, port: u16) -> Vec<f64> {
     let exe = std::env::current_exe().expect("current exe");
-    let mut echo = std::process::Command::new(exe).env("USV_BENCH_ECHO", port.to_string()).spawn().expect("echo process");
+    let mut echo =
+        std::process::Command::new(exe).env("USV_BENCH_ECHO", port.to_string()).spawn().expect("echo process");
     std::thread::sleep(Duration::from_millis(300));
     let sock = UdpSocket::bind("127.0.0.1:0").expect("udp");
     sock.set_read_timeout(Some(Duration::from_millis(200))).expect("timeout");
@@ -89,8 +90,12 @@ fn dds_path(n: usize, port: u16) -> (Vec<f64>, usize) {
     let send = |i: usize| {
         // Each sample's index is carried in its latitude (1e-4 minute apart),
         // so the CG sample that comes back names the sentence it came from.
+        // Its UTC time is unique too: the bridge publishes an epoch only once.
         let hdt = nmea("GPHDT,090.00,T");
-        let gga = nmea(&format!("GPGGA,120000.00,42{:07.4},N,07100.0000,W,1,08,0.9,10.0,M,-33.0,M,,", 10.0 + i as f64 * 1e-4));
+        let t = i as f64 * 0.01;
+        let utc = format!("{:02}{:02}{:05.2}", (t / 3600.0) as u32 % 24, (t / 60.0) as u32 % 60, t % 60.0);
+        let gga =
+            nmea(&format!("GPGGA,{utc},42{:07.4},N,07100.0000,W,1,08,0.9,10.0,M,-33.0,M,,", 10.0 + i as f64 * 1e-4));
         let _ = sock.send_to(format!("{hdt}\r\n").as_bytes(), ("127.0.0.1", port));
         let t0 = Instant::now();
         let _ = sock.send_to(format!("{gga}\r\n").as_bytes(), ("127.0.0.1", port));

@@ -23,7 +23,9 @@ pub fn test_data(rel: &str) -> PathBuf {
 /// multicast discovery onto the office network.
 pub fn require_isolated_dds() {
     let in_netns = std::env::var_os("USV_NETNS").is_some();
-    let restricted = std::env::var("USV_DDS_INTERFACES").map(|v| v.split(',').all(|a| a.trim().starts_with("127."))).unwrap_or(false);
+    let restricted = std::env::var("USV_DDS_INTERFACES")
+        .map(|v| v.split(',').all(|a| a.trim().starts_with("127.")))
+        .unwrap_or(false);
     assert!(
         in_netns || restricted,
         "DDS tests must not multicast off this machine: run them with launch-scripts/test-all.sh \
@@ -62,7 +64,14 @@ impl NodeProcess {
 
     /// Starts `bin` inside network namespace `netns` (when given), with extra
     /// environment. The log is `<log_dir>/<bin>[-<tag>].log`.
-    pub fn start_in(netns: Option<&str>, bin: &str, args: &[&str], domain: u16, log_dir: &Path, env: &[(&str, &str)]) -> NodeProcess {
+    pub fn start_in(
+        netns: Option<&str>,
+        bin: &str,
+        args: &[&str],
+        domain: u16,
+        log_dir: &Path,
+        env: &[(&str, &str)],
+    ) -> NodeProcess {
         let tag = env.iter().find(|(k, _)| *k == "USV_TEST_TAG").map(|(_, v)| format!("-{v}")).unwrap_or_default();
         let log = log_dir.join(format!("{bin}{tag}.log"));
         let out = std::fs::File::create(&log).expect("log file");
@@ -188,7 +197,8 @@ impl<M: usv_msgs::RosMessage> Listener<M> {
                 use futures::StreamExt;
                 let mut stream = sub.stream();
                 while !s.load(Ordering::Relaxed) {
-                    let next = futures::future::select(stream.next(), smol::Timer::after(Duration::from_millis(100))).await;
+                    let next =
+                        futures::future::select(stream.next(), smol::Timer::after(Duration::from_millis(100))).await;
                     if let futures::future::Either::Left((Some(msg), _)) = next {
                         r.lock().unwrap_or_else(|e| e.into_inner()).push((Instant::now(), msg));
                     }
@@ -243,7 +253,11 @@ pub fn nmea(body: &str) -> String {
 /// The Python interpreter of the test venv (`launch-scripts/setup-python.sh`).
 pub fn python() -> PathBuf {
     let p = std::env::var_os("USV_PYTHON").map(PathBuf::from).unwrap_or_else(|| repo_root().join(".venv/bin/python"));
-    assert!(p.exists(), "{} missing: run launch-scripts/setup-python.sh (launch-scripts/test-all.sh does)", p.display());
+    assert!(
+        p.exists(),
+        "{} missing: run launch-scripts/setup-python.sh (launch-scripts/test-all.sh does)",
+        p.display()
+    );
     p
 }
 
@@ -254,4 +268,163 @@ pub fn test_dir(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("test dir");
     d
+}
+
+// ---------------------------------------------------------------------------
+// Helpers of the input, bad-input, stale, start-up and supervisor tests.
+
+/// A local port that was free a moment ago (the OS's choice of an ephemeral
+/// port), for a UDP input the bridge binds itself. Ephemeral ports lie above
+/// the fixed 20000 + 10·domain range some tests use.
+pub fn free_udp_port() -> u16 {
+    std::net::UdpSocket::bind("127.0.0.1:0").and_then(|s| s.local_addr()).map(|a| a.port()).expect("free UDP port")
+}
+
+/// As [`free_udp_port`], for TCP.
+pub fn free_tcp_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0").and_then(|s| s.local_addr()).map(|a| a.port()).expect("free TCP port")
+}
+
+/// Polls `cond` every 20 ms until it holds (true) or `timeout` passes (false).
+pub fn wait_until(timeout: Duration, mut cond: impl FnMut() -> bool) -> bool {
+    let deadline = Instant::now() + timeout;
+    loop {
+        if cond() {
+            return true;
+        }
+        if Instant::now() >= deadline {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// The JSON paths of every non-finite f64 in a message. serde_json turns a
+/// NaN or an infinity into `null`, and no ROS message type of this stack has
+/// an optional field, so every `null` is a non-finite number.
+pub fn non_finite_fields<M: serde::Serialize>(msg: &M) -> Vec<String> {
+    fn walk(v: &serde_json::Value, path: &str, out: &mut Vec<String>) {
+        match v {
+            serde_json::Value::Null => out.push(path.to_owned()),
+            serde_json::Value::Array(a) => {
+                a.iter().enumerate().for_each(|(i, x)| walk(x, &format!("{path}[{i}]"), out))
+            }
+            serde_json::Value::Object(o) => o.iter().for_each(|(k, x)| walk(x, &format!("{path}.{k}"), out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    match serde_json::to_value(msg) {
+        Ok(v) => walk(&v, "", &mut out),
+        Err(e) => out.push(format!("<not serializable: {e}>")),
+    }
+    out
+}
+
+/// The value of `key` in a diagnostic status.
+pub fn diag_value<'a>(status: &'a usv_msgs::diagnostic_msgs::DiagnosticStatus, key: &str) -> Option<&'a str> {
+    status.values.iter().find(|kv| kv.key == key).map(|kv| kv.value.as_str())
+}
+
+/// Every status named `name` in the arrays received so far, oldest first.
+pub fn diag_statuses(
+    arrays: &[usv_msgs::diagnostic_msgs::DiagnosticArray],
+    name: &str,
+) -> Vec<usv_msgs::diagnostic_msgs::DiagnosticStatus> {
+    arrays.iter().flat_map(|a| a.status.iter()).filter(|s| s.name == name).cloned().collect()
+}
+
+/// Runs a node binary to its exit (killed after `timeout`), with
+/// `ROS_DISTRO` set and `env` added (`"<unset>"` removes a variable).
+/// Returns the exit status (None when it had to be killed) and its stdout
+/// and stderr. For the command-line checks that exit before DDS starts; the
+/// isolation check still applies in case one does not.
+pub fn run_to_exit(
+    bin: &str,
+    args: &[&str],
+    env: &[(&str, &str)],
+    timeout: Duration,
+) -> (Option<std::process::ExitStatus>, String, String) {
+    require_isolated_dds();
+    let dir = std::env::temp_dir().join(format!(
+        "usv-run-{}-{}",
+        std::process::id(),
+        NEXT_RUN.fetch_add(1, Ordering::Relaxed)
+    ));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let (out_path, err_path) = (dir.join("stdout"), dir.join("stderr"));
+    let mut cmd = Command::new(bin_path(bin));
+    cmd.args(args).env("ROS_DISTRO", "jazzy").env("NO_COLOR", "1");
+    for (k, v) in env {
+        if *v == "<unset>" {
+            cmd.env_remove(k);
+        } else {
+            cmd.env(k, v);
+        }
+    }
+    let mut child = cmd
+        .stdin(Stdio::null())
+        .stdout(std::fs::File::create(&out_path).expect("stdout file"))
+        .stderr(std::fs::File::create(&err_path).expect("stderr file"))
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start {bin}: {e}"));
+    let deadline = Instant::now() + timeout;
+    let status = loop {
+        if let Ok(Some(s)) = child.try_wait() {
+            break Some(s);
+        }
+        if Instant::now() >= deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let read = |p: &Path| std::fs::read_to_string(p).unwrap_or_default();
+    let (out, err) = (read(&out_path), read(&err_path));
+    let _ = std::fs::remove_dir_all(&dir);
+    (status, out, err)
+}
+
+static NEXT_RUN: AtomicU16 = AtomicU16::new(0);
+
+/// Whether process `pid` exists and is not a zombie.
+pub fn process_alive(pid: u32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        // Field 3, after the parenthesised command name, is the state.
+        Ok(stat) => stat
+            .rsplit_once(')')
+            .and_then(|(_, rest)| rest.split_whitespace().next())
+            .is_some_and(|state| state != "Z" && state != "X"),
+        Err(_) => false,
+    }
+}
+
+/// The pids of the live processes in process group `pgid`.
+pub fn process_group_members(pgid: u32) -> Vec<u32> {
+    let mut pids = Vec::new();
+    let Ok(entries) = std::fs::read_dir("/proc") else { return pids };
+    for e in entries.flatten() {
+        let Some(pid) = e.file_name().to_str().and_then(|s| s.parse::<u32>().ok()) else { continue };
+        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else { continue };
+        let Some((_, rest)) = stat.rsplit_once(')') else { continue };
+        let fields: Vec<&str> = rest.split_whitespace().collect();
+        // state ppid pgrp ...
+        if fields.len() > 2 && fields[2].parse::<u32>().ok() == Some(pgid) && fields[0] != "Z" && fields[0] != "X" {
+            pids.push(pid);
+        }
+    }
+    pids
+}
+
+/// Sends signal `sig` (a number) to `pid`; a negative pid names a process group.
+pub fn send_signal(pid: i64, sig: i32) -> bool {
+    Command::new("kill")
+        .arg(format!("-{sig}"))
+        .arg("--")
+        .arg(pid.to_string())
+        .stderr(Stdio::null())
+        .status()
+        .map(|s| s.success())
+        .unwrap_or(false)
 }

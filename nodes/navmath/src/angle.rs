@@ -256,7 +256,8 @@ mod tests {
     #[test]
     fn heading_yaw_table_rep103() {
         // (heading °, ENU yaw °): north is +90° yaw, east 0°, south −90°, west 180°.
-        let table = [(0.0, 90.0), (90.0, 0.0), (180.0, -90.0), (270.0, 180.0), (45.0, 45.0), (315.0, 135.0), (135.0, -45.0)];
+        let table =
+            [(0.0, 90.0), (90.0, 0.0), (180.0, -90.0), (270.0, 180.0), (45.0, 45.0), (315.0, 135.0), (135.0, -45.0)];
         for (h, y) in table {
             assert_abs_diff_eq!(heading_to_enu_yaw(h * D), y * D, epsilon = 1e-12);
             assert_abs_diff_eq!(enu_yaw_to_heading(y * D), wrap_2pi(h * D), epsilon = 1e-12);

@@ -84,7 +84,12 @@ mod tests {
 
     #[test]
     fn course_speed_round_trip() {
-        for (vn, ve, c, s) in [(1.0, 0.0, 0.0, 1.0), (0.0, 2.0, FRAC_PI_2, 2.0), (-3.0, 0.0, std::f64::consts::PI, 3.0), (0.0, -1.0, 3.0 * FRAC_PI_2, 1.0)] {
+        for (vn, ve, c, s) in [
+            (1.0, 0.0, 0.0, 1.0),
+            (0.0, 2.0, FRAC_PI_2, 2.0),
+            (-3.0, 0.0, std::f64::consts::PI, 3.0),
+            (0.0, -1.0, 3.0 * FRAC_PI_2, 1.0),
+        ] {
             let (cc, ss) = course_speed_from_ne(vn, ve);
             assert_abs_diff_eq!(cc, c, epsilon = 1e-15);
             assert_abs_diff_eq!(ss, s, epsilon = 1e-15);

@@ -73,7 +73,12 @@ pub fn rhumb_inverse(ell: &Ellipsoid, from: &GeoPoint, to: &GeoPoint) -> RhumbLe
 /// `course_rad`; the height is carried over. Negative distances go backwards.
 /// Δλ = s·sin C/(Δm/Δψ), which is parallel sailing on an east–west course and
 /// has no tan C blow-up near it.
-pub fn rhumb_direct(ell: &Ellipsoid, from: &GeoPoint, course_rad: f64, distance_m: f64) -> Result<GeoPoint, RhumbError> {
+pub fn rhumb_direct(
+    ell: &Ellipsoid,
+    from: &GeoPoint,
+    course_rad: f64,
+    distance_m: f64,
+) -> Result<GeoPoint, RhumbError> {
     if !(from.is_finite() && course_rad.is_finite() && distance_m.is_finite())
         || from.lat_rad.abs() > std::f64::consts::FRAC_PI_2
     {
@@ -141,11 +146,8 @@ pub fn seed_rhumb_inverse_minutes(ell: &Ellipsoid, from: &GeoPoint, to: &GeoPoin
     let course = wrap_2pi(rd.atan2(rmp));
     let cos_c = course.cos();
     // Near east–west RSh·sec C is 0/0; the seed's fallback is the departure.
-    let distance_nmi = if cos_c.abs() < 1e-6 {
-        rd.abs() * (0.5 * (from.lat_rad + to.lat_rad)).cos()
-    } else {
-        rsh / cos_c
-    };
+    let distance_nmi =
+        if cos_c.abs() < 1e-6 { rd.abs() * (0.5 * (from.lat_rad + to.lat_rad)).cos() } else { rsh / cos_c };
     SeedRhumbLeg {
         mp_from_min: mp_from,
         mp_to_min: mp_to,

@@ -68,7 +68,12 @@ mod tests {
         }
         assert_relative_eq!(nmi_to_m(m_to_nmi(12_345.6)), 12_345.6, max_relative = 1e-15);
         assert_relative_eq!(cables_to_m(10.0), nmi_to_m(1.0), max_relative = 1e-15);
-        for (deg, rad) in [(0.0, 0.0), (90.0, std::f64::consts::FRAC_PI_2), (180.0, std::f64::consts::PI), (-45.0, -std::f64::consts::FRAC_PI_4)] {
+        for (deg, rad) in [
+            (0.0, 0.0),
+            (90.0, std::f64::consts::FRAC_PI_2),
+            (180.0, std::f64::consts::PI),
+            (-45.0, -std::f64::consts::FRAC_PI_4),
+        ] {
             assert_relative_eq!(deg_to_rad(deg), rad, max_relative = 1e-15);
             assert_relative_eq!(rad_to_deg(rad), deg, max_relative = 1e-15);
         }

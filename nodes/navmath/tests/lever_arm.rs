@@ -14,9 +14,9 @@ const ANTENNA_BODY_M: [f64; 3] = [-60.0, 4.0, 0.0];
 /// (heading °, CG north of the antenna m, CG east of the antenna m), by hand:
 /// the CG is 60 m ahead of the antenna and 4 m to port of it.
 const TABLE: [(f64, f64, f64); 4] = [
-    (0.0, 60.0, -4.0),  // ahead is north, port is west
-    (90.0, 4.0, 60.0),  // ahead is east, port is north
-    (180.0, -60.0, 4.0), // ahead is south, port is east
+    (0.0, 60.0, -4.0),    // ahead is north, port is west
+    (90.0, 4.0, 60.0),    // ahead is east, port is north
+    (180.0, -60.0, 4.0),  // ahead is south, port is east
     (270.0, -4.0, -60.0), // ahead is west, port is south
 ];
 
@@ -25,7 +25,7 @@ fn cg_from_antenna_at_cardinal_headings_both_hemispheres() {
     let w = Ellipsoid::WGS84;
     let antennas = [
         GeoPoint::new(46.3155f64.to_radians(), 30.693f64.to_radians(), 25.0), // Chornomorsk
-        GeoPoint::new(f64::to_radians(-33.9), 18.43f64.to_radians(), 25.0),  // Cape Town
+        GeoPoint::new(f64::to_radians(-33.9), 18.43f64.to_radians(), 25.0),   // Cape Town
         GeoPoint::new(f64::to_radians(-20.2433), f64::to_radians(-5.3783), 0.0),
         GeoPoint::new(0.0, 179.9999f64.to_radians(), 0.0),
     ];

@@ -115,7 +115,10 @@ fn small_offset_method_error_by_latitude() {
         let err = ground_error_m(&w, &offset_ned(&w, &p, &v), &offset_ned_mn(&w, &p, &v));
         rows.push((lat_deg, err));
     }
-    println!("M/N method error at 50 m east: {}", rows.iter().map(|(l, e)| format!("{l}°: {:.2} mm", e * 1e3)).collect::<Vec<_>>().join(", "));
+    println!(
+        "M/N method error at 50 m east: {}",
+        rows.iter().map(|(l, e)| format!("{l}°: {:.2} mm", e * 1e3)).collect::<Vec<_>>().join(", ")
+    );
     for (lat, err) in rows {
         assert_eq!(err < 1e-3, lat < 78.0, "{lat}: {err}");
     }

@@ -53,7 +53,8 @@ fn inverse_matches_geographiclib_exact_rhumb() {
     let w = Ellipsoid::WGS84;
     let rows = rows();
     assert!(rows.len() >= 300, "{} rows", rows.len());
-    let (mut max_dc, mut max_dc_long, mut max_lateral, mut max_ds, mut max_rel) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let (mut max_dc, mut max_dc_long, mut max_lateral, mut max_ds, mut max_rel) =
+        (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for r in &rows {
         let leg = rhumb_inverse(&w, &r.from, &r.to);
         let dc = angle_diff(leg.course_rad, r.azi_rad).abs();
@@ -88,7 +89,14 @@ fn direct_matches_geographiclib_exact_rhumb() {
         let dn = (p.lat_rad - r.to.lat_rad) * w.meridian_radius(r.to.lat_rad);
         let de = angle_diff(p.lon_rad, r.to.lon_rad) * w.prime_vertical_radius(r.to.lat_rad) * r.to.lat_rad.cos();
         let err = dn.hypot(de);
-        assert!(err < DISTANCE_TOL_M, "{}: {:?} C={} s={}: end point off by {err:e} m", r.kind, r.from, r.azi_rad, r.s_m);
+        assert!(
+            err < DISTANCE_TOL_M,
+            "{}: {:?} C={} s={}: end point off by {err:e} m",
+            r.kind,
+            r.from,
+            r.azi_rad,
+            r.s_m
+        );
         max_err = max_err.max(err);
     }
     println!("direct, {} legs: max end-point error {max_err:.2e} m", rows.len());

@@ -127,7 +127,9 @@ fn chornomorsk_legs() {
         // makes every leg 0.034 % short (0.74 m on the first).
         assert!((seed.distance_m / leg.distance_m - 1852.0 / 1852.63).abs() < 5e-5);
         let back = rhumb_direct(&w, &wp[i], leg.course_rad, leg.distance_m);
-        assert!(matches!(back, Ok(p) if (p.lat_rad - wp[i + 1].lat_rad).abs() < 1e-14 && (p.lon_rad - wp[i + 1].lon_rad).abs() < 1e-14));
+        assert!(
+            matches!(back, Ok(p) if (p.lat_rad - wp[i + 1].lat_rad).abs() < 1e-14 && (p.lon_rad - wp[i + 1].lon_rad).abs() < 1e-14)
+        );
     }
     // Krasovsky changes the courses by less than 0.001°.
     for i in 0..3 {

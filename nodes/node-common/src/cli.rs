@@ -50,9 +50,20 @@ pub fn ros_domain_id() -> Result<u16, String> {
 
 /// What `--interface` prints: the topics a node subscribes and publishes, with
 /// their types and QoS, from the topic table.
-pub fn interface_text(node_name: &str, subscribes: &[usv_msgs::topics::TopicInfo], publishes: &[usv_msgs::topics::TopicInfo]) -> String {
+pub fn interface_text(
+    node_name: &str,
+    subscribes: &[usv_msgs::topics::TopicInfo],
+    publishes: &[usv_msgs::topics::TopicInfo],
+) -> String {
     let line = |t: &usv_msgs::topics::TopicInfo| {
-        format!("  {:<24} {:<36} {:?}/{:?}/depth {}\n", t.name, t.message.ros_name(), t.qos.reliability, t.qos.durability, t.qos.depth)
+        format!(
+            "  {:<24} {:<36} {:?}/{:?}/depth {}\n",
+            t.name,
+            t.message.ros_name(),
+            t.qos.reliability,
+            t.qos.durability,
+            t.qos.depth
+        )
     };
     let mut s = format!("{node_name}\nsubscribes:\n");
     if subscribes.is_empty() {

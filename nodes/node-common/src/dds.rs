@@ -3,11 +3,11 @@
 
 use crate::cli::{CommonArgs, ros_domain_id};
 use futures::{Stream, StreamExt};
+use ros2_client::dds::rustdds::{self, DomainParticipantBuilder};
 use ros2_client::{
     Context, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, Subscription,
     qos::{Durability, History, QosProfile, Reliability, WhenFull},
 };
-use ros2_client::dds::rustdds::{self, DomainParticipantBuilder};
 use std::sync::atomic::{AtomicU64, Ordering};
 use usv_msgs::RosMessage;
 use usv_msgs::topics::{self, Qos, Topic};
@@ -73,8 +73,8 @@ impl NodeHandle {
     }
 
     fn ros_topic<M: RosMessage>(&mut self, topic: &Topic<M>) -> Result<rustdds::Topic, crate::StartError> {
-        let name = Name::parse(topic.name)
-            .map_err(|e| crate::StartError::Dds(format!("topic name {}: {e:?}", topic.name)))?;
+        let name =
+            Name::parse(topic.name).map_err(|e| crate::StartError::Dds(format!("topic name {}: {e:?}", topic.name)))?;
         self.node
             .create_topic(&name, MessageTypeName::new(M::PACKAGE, M::NAME), &qos_profile(&topic.qos))
             .map_err(|e| crate::StartError::Dds(format!("topic {}: {e:?}", topic.name)))
@@ -141,7 +141,7 @@ impl<M: RosMessage> TopicPublisher<M> {
             Err(e) => {
                 let n = self.failures.fetch_add(1, Ordering::Relaxed);
                 // The first failure and then every 100th: a dead peer can make every write fail.
-                if n % 100 == 0 {
+                if n.is_multiple_of(100) {
                     tracing::warn!(topic = self.topic, error = ?e, failures = n + 1, "publish failed");
                 }
             }

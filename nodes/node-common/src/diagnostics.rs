@@ -24,7 +24,13 @@ impl DiagnosticsPublisher {
     }
 
     /// A status of this node's `component`.
-    pub fn status(&self, level: u8, component: &str, message: impl Into<String>, values: Vec<KeyValue>) -> DiagnosticStatus {
+    pub fn status(
+        &self,
+        level: u8,
+        component: &str,
+        message: impl Into<String>,
+        values: Vec<KeyValue>,
+    ) -> DiagnosticStatus {
         DiagnosticStatus {
             level,
             name: format!("{}: {}", self.node_name, component),

@@ -8,8 +8,8 @@
 
 pub mod cli;
 pub mod clock;
-pub mod diagnostics;
 pub mod dds;
+pub mod diagnostics;
 pub mod logging;
 pub mod params;
 pub mod shutdown;
@@ -28,4 +28,35 @@ pub enum StartError {
     Dds(String),
     #[error("{0}")]
     Other(String),
+}
+
+/// The `main` of every node binary: logging, the node's `run`, and on a start
+/// error a message on stderr (and in the log) and exit status 1, so a
+/// supervisor sees the failure and the operator reads why.
+pub fn main_of(node_name: &str, run: impl FnOnce() -> Result<(), StartError>) {
+    logging::init(node_name);
+    if let Err(e) = run() {
+        tracing::error!("{e}");
+        eprintln!("{}: {e}", node_name.replace('_', "-"));
+        std::process::exit(1);
+    }
+}
+
+/// Answers `--print-defaults` and `--interface`: true when one was asked for
+/// (and printed), so the node should exit without joining DDS.
+pub fn answer_info_flags<P: NodeParams>(
+    args: &CommonArgs,
+    node_name: &str,
+    subscribes: &[usv_msgs::topics::TopicInfo],
+    publishes: &[usv_msgs::topics::TopicInfo],
+) -> bool {
+    if args.print_defaults {
+        print!("{}", params::defaults_yaml::<P>(node_name));
+        true
+    } else if args.interface {
+        print!("{}", cli::interface_text(node_name, subscribes, publishes));
+        true
+    } else {
+        false
+    }
 }

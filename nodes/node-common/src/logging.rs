@@ -7,12 +7,9 @@ use tracing_subscriber::EnvFilter;
 /// crate; the bridge makes their warnings (e.g. QoS mismatches) visible here.
 pub fn init(node_name: &str) {
     let _ = tracing_log::LogTracer::init();
-    let filter = EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| EnvFilter::new("info,rustdds=warn,ros2_client=warn"));
-    let _ = tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .with_target(false)
-        .try_init();
+    let filter =
+        EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info,rustdds=warn,ros2_client=warn"));
+    let _ =
+        tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).with_target(false).try_init();
     tracing::debug!(node = node_name, "logging started");
 }

@@ -40,15 +40,14 @@ pub fn load<P: NodeParams>(file: Option<&Path>, namespace: &str, node_name: &str
         let params = P::default();
         return check(params, Path::new("<defaults>"));
     };
-    let text = std::fs::read_to_string(file)
-        .map_err(|source| ParamsError::Read { file: file.to_owned(), source })?;
+    let text = std::fs::read_to_string(file).map_err(|source| ParamsError::Read { file: file.to_owned(), source })?;
     from_str(&text, file, namespace, node_name)
 }
 
 pub fn from_str<P: NodeParams>(text: &str, file: &Path, namespace: &str, node_name: &str) -> Result<P, ParamsError> {
     let layout = |reason: String| ParamsError::Layout { file: file.to_owned(), reason };
-    let doc: Value = serde_yaml::from_str(text)
-        .map_err(|source| ParamsError::Yaml { file: file.to_owned(), source })?;
+    let doc: Value =
+        serde_yaml::from_str(text).map_err(|source| ParamsError::Yaml { file: file.to_owned(), source })?;
     let top = match doc {
         Value::Mapping(m) => m,
         Value::Null => Mapping::new(),
@@ -82,11 +81,7 @@ pub fn from_str<P: NodeParams>(text: &str, file: &Path, namespace: &str, node_na
 
 fn check<P: NodeParams>(params: P, file: &Path) -> Result<P, ParamsError> {
     let problems = params.validate();
-    if problems.is_empty() {
-        Ok(params)
-    } else {
-        Err(ParamsError::Invalid { file: file.to_owned(), problems })
-    }
+    if problems.is_empty() { Ok(params) } else { Err(ParamsError::Invalid { file: file.to_owned(), problems }) }
 }
 
 /// Maps merge key by key; anything else (including lists) is replaced whole,
@@ -110,10 +105,7 @@ fn merge(into: &mut Value, from: Value) {
 /// The defaults as a parameter file a user can start from.
 pub fn defaults_yaml<P: NodeParams>(node_name: &str) -> String {
     let mut inner = Mapping::new();
-    inner.insert(
-        Value::String(ROS_PARAMETERS.into()),
-        serde_yaml::to_value(P::default()).unwrap_or(Value::Null),
-    );
+    inner.insert(Value::String(ROS_PARAMETERS.into()), serde_yaml::to_value(P::default()).unwrap_or(Value::Null));
     let mut top = Mapping::new();
     top.insert(Value::String(node_name.into()), Value::Mapping(inner));
     serde_yaml::to_string(&Value::Mapping(top)).unwrap_or_default()

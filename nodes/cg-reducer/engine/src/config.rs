@@ -122,7 +122,8 @@ impl CgReducerConfig {
         let mut names = HashSet::new();
         for (i, p) in self.hull_points.iter().enumerate() {
             if p.name.trim().is_empty() {
-                errors.push(ConfigError { field: format!("hull_points[{i}].name"), problem: "must not be empty".into() });
+                errors
+                    .push(ConfigError { field: format!("hull_points[{i}].name"), problem: "must not be empty".into() });
             } else if !names.insert(p.name.as_str()) {
                 errors.push(ConfigError {
                     field: format!("hull_points[{i}].name"),
@@ -135,7 +136,10 @@ impl CgReducerConfig {
         check_age("max_velocity_age_s", self.max_velocity_age_s, &mut errors);
         let s = self.heading_sigma_rad;
         if !(s.is_finite() && (0.0..=std::f64::consts::PI).contains(&s)) {
-            errors.push(ConfigError { field: "heading_sigma_rad".into(), problem: format!("{s}: must be in [0, π] rad") });
+            errors.push(ConfigError {
+                field: "heading_sigma_rad".into(),
+                problem: format!("{s}: must be in [0, π] rad"),
+            });
         }
         if let Err(e) = self.ellipsoid.validate() {
             let field = match e {

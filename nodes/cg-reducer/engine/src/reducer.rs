@@ -8,10 +8,10 @@ use usv_msgs::diagnostic_msgs::{DiagnosticStatus, KeyValue};
 use usv_msgs::sensor_msgs::NavSatFix;
 use usv_msgs::std_msgs::Header;
 use usv_msgs::usv::{CgState, GnssVelocity, Heading, HullPoint};
+use usv_navmath::GeoPoint;
 use usv_navmath::angle::{interpolate_angle, wrap_2pi, wrap_pi};
 use usv_navmath::frames::{course_speed_from_ne, lever_arm_ned, ne_from_course_speed};
 use usv_navmath::geodetic::offset_ned;
-use usv_navmath::GeoPoint;
 
 /// `header.frame_id` of both outputs.
 pub const CG_FRAME_ID: &str = "cg";
@@ -521,7 +521,12 @@ impl CgReducer {
 /// An unknown covariance stays unknown; a diagonal one becomes a full one
 /// when the term has off-diagonal elements. Type codes outside the four of
 /// `NavSatFix` are taken as unknown.
-fn propagate_covariance(cov: &[f64; 9], cov_type: u8, cg_from_antenna_ned: &Vector3<f64>, sigma_rad: f64) -> ([f64; 9], u8) {
+fn propagate_covariance(
+    cov: &[f64; 9],
+    cov_type: u8,
+    cg_from_antenna_ned: &Vector3<f64>,
+    sigma_rad: f64,
+) -> ([f64; 9], u8) {
     match cov_type {
         NavSatFix::COVARIANCE_TYPE_APPROXIMATED
         | NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN
@@ -551,16 +556,29 @@ mod tests {
     #[test]
     fn covariance_term_is_across_the_arm() {
         // CG 60 m north of the antenna: a heading error moves it east–west.
-        let (c, t) = propagate_covariance(&[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 4.0], NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN, &Vector3::new(60.0, 0.0, 0.0), 0.01);
+        let (c, t) = propagate_covariance(
+            &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 4.0],
+            NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN,
+            &Vector3::new(60.0, 0.0, 0.0),
+            0.01,
+        );
         assert_eq!(t, NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN);
         assert!((c[0] - (1.0 + 0.36)).abs() < 1e-12, "east variance {}", c[0]);
         assert_eq!(c[4], 1.0);
         assert_eq!(c[8], 4.0);
         // Diagonal arm: the term correlates east and north.
-        let (c, t) = propagate_covariance(&[0.0; 9], NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN, &Vector3::new(3.0, 4.0, 0.0), 0.1);
+        let (c, t) = propagate_covariance(
+            &[0.0; 9],
+            NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN,
+            &Vector3::new(3.0, 4.0, 0.0),
+            0.1,
+        );
         assert_eq!(t, NavSatFix::COVARIANCE_TYPE_KNOWN);
-        assert!((c[0] - 0.09).abs() < 1e-12 && (c[4] - 0.16).abs() < 1e-12 && (c[1] + 0.12).abs() < 1e-12 && c[1] == c[3]);
-        let (c, t) = propagate_covariance(&[7.0; 9], NavSatFix::COVARIANCE_TYPE_UNKNOWN, &Vector3::new(3.0, 4.0, 0.0), 0.1);
+        assert!(
+            (c[0] - 0.09).abs() < 1e-12 && (c[4] - 0.16).abs() < 1e-12 && (c[1] + 0.12).abs() < 1e-12 && c[1] == c[3]
+        );
+        let (c, t) =
+            propagate_covariance(&[7.0; 9], NavSatFix::COVARIANCE_TYPE_UNKNOWN, &Vector3::new(3.0, 4.0, 0.0), 0.1);
         assert_eq!((c, t), ([7.0; 9], NavSatFix::COVARIANCE_TYPE_UNKNOWN));
         let (_, t) = propagate_covariance(&[0.0; 9], 9, &Vector3::new(3.0, 4.0, 0.0), 0.1);
         assert_eq!(t, NavSatFix::COVARIANCE_TYPE_UNKNOWN);

@@ -26,7 +26,15 @@ fn stamp() -> impl Strategy<Value = Time> {
 }
 
 fn input() -> BoxedStrategy<Input> {
-    let fix = (stamp(), -2i8..3, number(-90.0, 90.0), number(-180.0, 180.0), number(-100.0, 100.0), proptest::array::uniform9(number(0.0, 10.0)), 0u8..5)
+    let fix = (
+        stamp(),
+        -2i8..3,
+        number(-90.0, 90.0),
+        number(-180.0, 180.0),
+        number(-100.0, 100.0),
+        proptest::array::uniform9(number(0.0, 10.0)),
+        0u8..5,
+    )
         .prop_map(|(stamp, status, lat, lon, alt, cov, cov_type)| {
             Input::Fix(NavSatFix {
                 header: Header::new(stamp, "gnss"),
@@ -63,16 +71,16 @@ fn input() -> BoxedStrategy<Input> {
 }
 
 fn config() -> impl Strategy<Value = CgReducerConfig> {
-    (proptest::array::uniform3(-1000.0..1000.0f64), 0.01..5.0f64, 0.01..5.0f64, 0.0..0.5f64).prop_map(|(arm, ha, va, sigma)| {
-        CgReducerConfig {
+    (proptest::array::uniform3(-1000.0..1000.0f64), 0.01..5.0f64, 0.01..5.0f64, 0.0..0.5f64).prop_map(
+        |(arm, ha, va, sigma)| CgReducerConfig {
             antenna_position_m: arm,
             hull_points: vec![NamedPoint { name: "bow".into(), position_m: [-arm[0], arm[1], 1000.0] }],
             max_heading_age_s: ha,
             max_velocity_age_s: va,
             heading_sigma_rad: sigma,
             ..CgReducerConfig::default()
-        }
-    })
+        },
+    )
 }
 
 proptest! {

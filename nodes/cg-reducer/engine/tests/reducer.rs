@@ -132,7 +132,8 @@ fn lever_arm_reduction_at_cardinal_headings_both_hemispheres() {
             let ahead = lever_arm_ned(heading_deg.to_radians(), &Vector3::new(100.0, 0.0, 0.0));
             assert!((bow_ned - ahead).norm() < 1e-6, "{bow_ned:?} vs {ahead:?}");
             let stern = &s.hull_points[1];
-            let stern_ned = ned_between(&W, &cg, &GeoPoint::new(stern.latitude_rad, stern.longitude_rad, stern.altitude_m));
+            let stern_ned =
+                ned_between(&W, &cg, &GeoPoint::new(stern.latitude_rad, stern.longitude_rad, stern.altitude_m));
             assert!((stern_ned + ahead * 0.9).norm() < 1e-6);
             assert_eq!(stern.offset_body_m, [-90.0, 0.0, 0.0]);
         }
@@ -344,7 +345,10 @@ fn bad_fixes_are_rejected_and_counted() {
     r.step(Input::Velocity(v), t(0.1));
     r.step(Input::Velocity(velocity_at(0.05, 300.0, 0.0)), t(0.1));
     let c = r.health(t(0.1)).counters;
-    assert_eq!((c.fixes_in, c.rejected_no_fix, c.rejected_non_finite, c.rejected_out_of_range, c.published), (7, 2, 3, 2, 0));
+    assert_eq!(
+        (c.fixes_in, c.rejected_no_fix, c.rejected_non_finite, c.rejected_out_of_range, c.published),
+        (7, 2, 3, 2, 0)
+    );
     assert_eq!((c.headings_rejected, c.velocities_in, c.velocities_rejected), (1, 3, 2));
     // A NaN north/east with a good COG/SOG falls back to COG/SOG.
     let (s, _) = outputs(&r.step(Input::Fix(fix_at(0.05, &good)), t(0.1)));

@@ -16,10 +16,7 @@ use usv_node::{DiagnosticsPublisher, NodeHandle, clock};
 const NODE_NAME: &str = "cg_reducer";
 
 #[derive(Parser)]
-#[command(
-    name = "cg-reducer",
-    about = "GNSS antenna position to the ship's centre of gravity and hull points"
-)]
+#[command(name = "cg-reducer", about = "GNSS antenna position to the ship's centre of gravity and hull points")]
 struct Args {
     #[command(flatten)]
     common: usv_node::CommonArgs,
@@ -27,46 +24,18 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    usv_node::logging::init(NODE_NAME);
-    if let Err(e) = run(args) {
-        tracing::error!("{e}");
-        eprintln!("cg-reducer: {e}");
-        std::process::exit(1);
-    }
+    usv_node::main_of(NODE_NAME, || run(args));
 }
 
 fn run(args: Args) -> Result<(), usv_node::StartError> {
-    if args.common.print_defaults {
-        print!(
-            "{}",
-            usv_node::params::defaults_yaml::<CgReducerParams>(NODE_NAME)
-        );
+    let subscribes =
+        [topics::SENSORS_GNSS_FIX.info(), topics::SENSORS_HEADING.info(), topics::SENSORS_GNSS_VELOCITY.info()];
+    let publishes = [topics::NAV_CG.info(), topics::NAV_CG_FIX.info(), topics::DIAGNOSTICS.info()];
+    if usv_node::answer_info_flags::<CgReducerParams>(&args.common, NODE_NAME, &subscribes, &publishes) {
         return Ok(());
     }
-    if args.common.interface {
-        print!(
-            "{}",
-            usv_node::cli::interface_text(
-                NODE_NAME,
-                &[
-                    topics::SENSORS_GNSS_FIX.info(),
-                    topics::SENSORS_HEADING.info(),
-                    topics::SENSORS_GNSS_VELOCITY.info()
-                ],
-                &[
-                    topics::NAV_CG.info(),
-                    topics::NAV_CG_FIX.info(),
-                    topics::DIAGNOSTICS.info()
-                ],
-            )
-        );
-        return Ok(());
-    }
-    let params: CgReducerParams = usv_node::params::load(
-        args.common.params_file.as_deref(),
-        &args.common.namespace,
-        NODE_NAME,
-    )?;
+    let params: CgReducerParams =
+        usv_node::params::load(args.common.params_file.as_deref(), &args.common.namespace, NODE_NAME)?;
     let mut engine = CgReducer::new(params.engine_config())
         .map_err(|e| usv_node::StartError::Other(format!("engine configuration: {e:?}")))?;
     tracing::info!(antenna_position_m = ?params.antenna.position_m, hull_points = params.hull_points.0.len(), "CG reducer configured");

@@ -18,9 +18,7 @@ pub struct Antenna {
 
 impl Default for Antenna {
     fn default() -> Self {
-        Antenna {
-            position_m: [0.0; 3],
-        }
+        Antenna { position_m: [0.0; 3] }
     }
 }
 
@@ -81,9 +79,7 @@ impl Default for CgReducerParams {
     fn default() -> Self {
         let engine = CgReducerConfig::default();
         CgReducerParams {
-            antenna: Antenna {
-                position_m: engine.antenna_position_m,
-            },
+            antenna: Antenna { position_m: engine.antenna_position_m },
             hull_points: HullPoints::default(),
             max_heading_age_s: engine.max_heading_age_s,
             max_velocity_age_s: engine.max_velocity_age_s,
@@ -101,10 +97,7 @@ impl CgReducerParams {
                 .hull_points
                 .0
                 .iter()
-                .map(|(name, p)| NamedPoint {
-                    name: name.clone(),
-                    position_m: *p,
-                })
+                .map(|(name, p)| NamedPoint { name: name.clone(), position_m: *p })
                 .collect(),
             max_heading_age_s: self.max_heading_age_s,
             max_velocity_age_s: self.max_velocity_age_s,
@@ -117,14 +110,7 @@ impl CgReducerParams {
 impl usv_node::NodeParams for CgReducerParams {
     fn validate(&self) -> Vec<String> {
         let mut problems = Vec::new();
-        check::in_range(
-            &mut problems,
-            "diagnostics_period_s",
-            self.diagnostics_period_s,
-            0.1,
-            60.0,
-            "s",
-        );
+        check::in_range(&mut problems, "diagnostics_period_s", self.diagnostics_period_s, 0.1, 60.0, "s");
         if let Err(invalid) = self.engine_config().validate() {
             for e in invalid.0 {
                 // The engine names its flat fields; say them as they are written here.
@@ -156,13 +142,7 @@ mod tests {
         let p = load("cg_reducer:\n  ros__parameters:\n    antenna: {position_m: [-60.0, 4.0, -30.0]}\n    hull_points:\n      stern: [-90.0, 0.0, 0.0]\n      bow: [90.0, 0.0, 0.0]\n").unwrap();
         let e = p.engine_config();
         assert_eq!(e.antenna_position_m, [-60.0, 4.0, -30.0]);
-        assert_eq!(
-            e.hull_points
-                .iter()
-                .map(|h| h.name.as_str())
-                .collect::<Vec<_>>(),
-            ["stern", "bow"]
-        );
+        assert_eq!(e.hull_points.iter().map(|h| h.name.as_str()).collect::<Vec<_>>(), ["stern", "bow"]);
     }
 
     #[test]
@@ -174,18 +154,14 @@ mod tests {
 
     #[test]
     fn invalid_values_are_named() {
-        let err = load("cg_reducer:\n  ros__parameters:\n    max_heading_age_s: -1.0\n")
-            .unwrap_err()
-            .to_string();
+        let err = load("cg_reducer:\n  ros__parameters:\n    max_heading_age_s: -1.0\n").unwrap_err().to_string();
         assert!(err.contains("max_heading_age_s"), "{err}");
-        let err = load("cg_reducer:\n  ros__parameters:\n    antenna: {position_m: [1.0, 2.0]}\n")
+        let err =
+            load("cg_reducer:\n  ros__parameters:\n    antenna: {position_m: [1.0, 2.0]}\n").unwrap_err().to_string();
+        assert!(err.contains("antenna"), "{err}");
+        let err = load("cg_reducer:\n  ros__parameters:\n    antena: {position_m: [1.0, 2.0, 3.0]}\n")
             .unwrap_err()
             .to_string();
-        assert!(err.contains("antenna"), "{err}");
-        let err =
-            load("cg_reducer:\n  ros__parameters:\n    antena: {position_m: [1.0, 2.0, 3.0]}\n")
-                .unwrap_err()
-                .to_string();
         assert!(err.contains("antena"), "{err}");
     }
 }

@@ -24,10 +24,9 @@ fn main() {
         let now = Time::from_nanos(1_765_000_000_000_000_000 + i as i64 * 50_000_000);
         for o in b.step(Input::Stream { source: s, bytes: line }, now) {
             match &o {
-                Output::Nmea(n) if (!n.reason.is_empty() || all)
-                    && filter.as_ref().is_none_or(|f| *f == n.reason) => {
-                        println!("{:>5} {:<22} {}", i + 1, n.reason, n.sentence);
-                    }
+                Output::Nmea(n) if (!n.reason.is_empty() || all) && filter.as_ref().is_none_or(|f| *f == n.reason) => {
+                    println!("{:>5} {:<22} {}", i + 1, n.reason, n.sentence);
+                }
                 Output::Nmea(_) => {}
                 other if all => println!("      -> {other:?}"),
                 _ => {}

@@ -51,7 +51,10 @@ pub(crate) struct AisAssembler {
 
 impl std::fmt::Debug for AisAssembler {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("AisAssembler").field("partial", &self.partial.len()).field("type24", &self.type24.len()).finish()
+        f.debug_struct("AisAssembler")
+            .field("partial", &self.partial.len())
+            .field("type24", &self.type24.len())
+            .finish()
     }
 }
 
@@ -106,7 +109,13 @@ impl AisAssembler {
     }
 
     /// Processes the fields of one `!..VDM` / `!..VDO` sentence.
-    pub fn process(&mut self, fields: &[&str], own_ship: bool, now: Time, cfg: &AisConfig) -> Result<AisOutcome, Reason> {
+    pub fn process(
+        &mut self,
+        fields: &[&str],
+        own_ship: bool,
+        now: Time,
+        cfg: &AisConfig,
+    ) -> Result<AisOutcome, Reason> {
         if fields.len() < 6 {
             return Err(Reason::AisFragmentError);
         }
@@ -122,7 +131,11 @@ impl AisAssembler {
         if payload.is_empty() {
             return Err(Reason::EmptyFields);
         }
-        let fill = if fields[5].is_empty() { 0 } else { digit(fields[5]).filter(|f| *f <= 5).ok_or(Reason::AisFragmentError)? };
+        let fill = if fields[5].is_empty() {
+            0
+        } else {
+            digit(fields[5]).filter(|f| *f <= 5).ok_or(Reason::AisFragmentError)?
+        };
 
         let complete = if total == 1 {
             payload.to_owned()
@@ -130,16 +143,21 @@ impl AisAssembler {
             let key = (own_ship, channel, seq.to_owned());
             if num == 1 {
                 if self.partial.len() >= cfg.max_pending
-                    && let Some(oldest) = self.partial.iter().min_by_key(|(_, p)| p.started).map(|(k, _)| k.clone()) {
-                        self.partial.remove(&oldest);
-                    }
+                    && let Some(oldest) = self.partial.iter().min_by_key(|(_, p)| p.started).map(|(k, _)| k.clone())
+                {
+                    self.partial.remove(&oldest);
+                }
                 self.partial.insert(key, Partial { total, received: 1, payload: payload.to_owned(), started: now });
                 return Ok(AisOutcome::Pending(Reason::AisFragmentPending));
             }
             let Some(p) = self.partial.get_mut(&key) else {
                 return Err(Reason::AisFragmentError);
             };
-            if p.total != total || p.received + 1 != num || !age_ok(now, p.started, cfg.fragment_timeout_s) || p.payload.len() + payload.len() > 512 {
+            if p.total != total
+                || p.received + 1 != num
+                || !age_ok(now, p.started, cfg.fragment_timeout_s)
+                || p.payload.len() + payload.len() > 512
+            {
                 self.partial.remove(&key);
                 return Err(Reason::AisFragmentError);
             }
@@ -212,7 +230,14 @@ impl AisAssembler {
         Ok(AisOutcome::Target(Box::new(t)))
     }
 
-    fn type24(&mut self, r: StaticDataReport, mut t: AisTarget, own_ship: bool, now: Time, cfg: &AisConfig) -> AisOutcome {
+    fn type24(
+        &mut self,
+        r: StaticDataReport,
+        mut t: AisTarget,
+        own_ship: bool,
+        now: Time,
+        cfg: &AisConfig,
+    ) -> AisOutcome {
         t.message_type = 24;
         let mmsi = match &r {
             StaticDataReport::PartA { mmsi, .. } | StaticDataReport::PartB { mmsi, .. } => *mmsi,
@@ -230,8 +255,18 @@ impl AisAssembler {
         }
         let entry = self.type24.entry((own_ship, mmsi)).or_default();
         match r {
-            StaticDataReport::PartA { vessel_name, .. } => entry.0 = Some(PartA { name: ais_text(&vessel_name), at: now }),
-            StaticDataReport::PartB { callsign, ship_type, dimension_to_bow, dimension_to_stern, dimension_to_port, dimension_to_starboard, .. } => {
+            StaticDataReport::PartA { vessel_name, .. } => {
+                entry.0 = Some(PartA { name: ais_text(&vessel_name), at: now })
+            }
+            StaticDataReport::PartB {
+                callsign,
+                ship_type,
+                dimension_to_bow,
+                dimension_to_stern,
+                dimension_to_port,
+                dimension_to_starboard,
+                ..
+            } => {
                 // Auxiliary craft (MMSI 98MIDXXXX) carry the mothership's MMSI
                 // in the dimension bits (ITU-R M.1371-5, message 24B).
                 let dims = if mmsi / 10_000_000 == 98 {
@@ -244,7 +279,9 @@ impl AisAssembler {
             _ => {}
         }
         match (&entry.0, &entry.1) {
-            (Some(a), Some(b)) if age_ok(now, a.at, cfg.type24_pair_max_age_s) && age_ok(now, b.at, cfg.type24_pair_max_age_s) => {
+            (Some(a), Some(b))
+                if age_ok(now, a.at, cfg.type24_pair_max_age_s) && age_ok(now, b.at, cfg.type24_pair_max_age_s) =>
+            {
                 t.mmsi = mmsi;
                 t.static_valid = true;
                 t.name = a.name.clone();

@@ -9,7 +9,10 @@ use std::collections::{BTreeMap, HashMap};
 use usv_msgs::builtin_interfaces::Time;
 use usv_msgs::sensor_msgs::{NavSatFix, NavSatStatus};
 use usv_msgs::std_msgs::Header;
-use usv_msgs::usv::{AisTarget, Depth, GnssVelocity, Heading, NmeaSentence, Rudder, SensorHealth, SensorStream, WaterCurrent, WaterSpeed, Wind};
+use usv_msgs::usv::{
+    AisTarget, Depth, GnssVelocity, Heading, NmeaSentence, Rudder, SensorHealth, SensorStream, WaterCurrent,
+    WaterSpeed, Wind,
+};
 
 /// Variance \[m²\] put in the vertical element of a fix's covariance when the
 /// altitude is not an ellipsoidal height (no geoid separation, or no altitude
@@ -211,7 +214,14 @@ impl SensorBridge {
     /// A bridge with the given parameters (checked with `validate`).
     pub fn new(config: BridgeConfig) -> Result<SensorBridge, ConfigError> {
         config.validate()?;
-        Ok(SensorBridge { cfg: config, sources: Vec::new(), streams: [StreamState::default(); 9], rot: None, vlw: None, unknown_source_inputs: 0 })
+        Ok(SensorBridge {
+            cfg: config,
+            sources: Vec::new(),
+            streams: [StreamState::default(); 9],
+            rot: None,
+            vlw: None,
+            unknown_source_inputs: 0,
+        })
     }
 
     /// The parameters in use.
@@ -274,7 +284,11 @@ impl SensorBridge {
                 }
                 let (header, body) = datagram_header(bytes);
                 if let DatagramHeader::Other(name) = header {
-                    let line = FramedLine { bytes: name.as_bytes().to_vec(), early: Some(Reason::UnsupportedDatagram), cut_by_next: false };
+                    let line = FramedLine {
+                        bytes: name.as_bytes().to_vec(),
+                        early: Some(Reason::UnsupportedDatagram),
+                        cut_by_next: false,
+                    };
                     self.line(source, line, false, now, &mut out);
                     return out;
                 }
@@ -363,7 +377,16 @@ impl SensorBridge {
     /// `Ok(None)`: decoded; `Ok(Some(r))`: not an error but nothing (or not
     /// yet anything) published; `Err(r)`: rejected.
     #[allow(clippy::too_many_arguments)]
-    fn interpret(&mut self, sid: SourceId, line: &FramedLine, text: &str, from_udpbc: bool, now: Time, typed: &mut Vec<Output>, stream_hint: &mut Option<Stream>) -> Result<Option<Reason>, Reason> {
+    fn interpret(
+        &mut self,
+        sid: SourceId,
+        line: &FramedLine,
+        text: &str,
+        from_udpbc: bool,
+        now: Time,
+        typed: &mut Vec<Output>,
+        stream_hint: &mut Option<Stream>,
+    ) -> Result<Option<Reason>, Reason> {
         if line.bytes.first() == Some(&b'#') {
             return Ok(Some(Reason::Comment));
         }
@@ -381,7 +404,8 @@ impl SensorBridge {
             *stream_hint = stream_of_sentence(ty, p);
         }
         let checksum_required = self.cfg.framing.checksum == ChecksumPolicy::Required;
-        let split = split_line(text, line.cut_by_next, checksum_required, from_udpbc, self.cfg.framing.max_sentence_length)?;
+        let split =
+            split_line(text, line.cut_by_next, checksum_required, from_udpbc, self.cfg.framing.max_sentence_length)?;
         let frame = match nmea_0183_rs::parse_frame(split.sentence) {
             Ok(f) => f,
             Err(nmea_0183_rs::FrameError::BadChecksum { .. }) => return Err(Reason::BadChecksum),
@@ -461,7 +485,12 @@ impl SensorBridge {
                 port_valid: port.is_some(),
             })),
             Observation::Current { set_rad, drift_mps } => {
-                typed.push(Output::Current(WaterCurrent { header: Header { stamp: now, frame_id: String::new() }, seq: 0, set_rad, drift_mps }));
+                typed.push(Output::Current(WaterCurrent {
+                    header: Header { stamp: now, frame_id: String::new() },
+                    seq: 0,
+                    set_rad,
+                    drift_mps,
+                }));
             }
         }
         Ok(())
@@ -621,19 +650,32 @@ impl SensorBridge {
             inputs: self
                 .sources
                 .iter()
-                .map(|s| entry(&s.name, s.last_good, s.counters.lines, s.counters.rejected, *h.inputs.get(&s.name).unwrap_or(&h.stale_time_s)))
+                .map(|s| {
+                    entry(
+                        &s.name,
+                        s.last_good,
+                        s.counters.lines,
+                        s.counters.rejected,
+                        *h.inputs.get(&s.name).unwrap_or(&h.stale_time_s),
+                    )
+                })
                 .collect(),
             streams: HEALTH_STREAMS
                 .iter()
                 .zip(self.streams.iter())
-                .map(|(name, st)| entry(name, st.last, st.published, st.rejected, *h.streams.get(*name).unwrap_or(&h.stale_time_s)))
+                .map(|(name, st)| {
+                    entry(name, st.last, st.published, st.rejected, *h.streams.get(*name).unwrap_or(&h.stale_time_s))
+                })
                 .collect(),
         }
     }
 
     /// Line counters per input and reason, for /diagnostics.
     pub fn counters(&self) -> Counters {
-        Counters { inputs: self.sources.iter().map(|s| s.counters.clone()).collect(), unknown_source_inputs: self.unknown_source_inputs }
+        Counters {
+            inputs: self.sources.iter().map(|s| s.counters.clone()).collect(),
+            unknown_source_inputs: self.unknown_source_inputs,
+        }
     }
 
     /// Rate limit for logging bad input: true at most once per

@@ -342,12 +342,18 @@ impl BridgeConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let f = &self.framing;
         if !(82..=4096).contains(&f.max_line_length) {
-            return Err(ConfigError { field: "framing.max_line_length".into(), problem: format!("{} is outside 82..=4096", f.max_line_length) });
+            return Err(ConfigError {
+                field: "framing.max_line_length".into(),
+                problem: format!("{} is outside 82..=4096", f.max_line_length),
+            });
         }
         if !(82..=f.max_line_length).contains(&f.max_sentence_length) {
             return Err(ConfigError {
                 field: "framing.max_sentence_length".into(),
-                problem: format!("{} is outside 82..=framing.max_line_length ({})", f.max_sentence_length, f.max_line_length),
+                problem: format!(
+                    "{} is outside 82..=framing.max_line_length ({})",
+                    f.max_sentence_length, f.max_line_length
+                ),
             });
         }
         frame_id("gnss.frame_id", &self.gnss.frame_id)?;
@@ -370,7 +376,10 @@ impl BridgeConfig {
         in_open_closed("ais.fragment_timeout_s", self.ais.fragment_timeout_s, 0.0, 300.0)?;
         in_open_closed("ais.type24_pair_max_age_s", self.ais.type24_pair_max_age_s, 0.0, 3600.0)?;
         if !(1..=100_000).contains(&self.ais.max_pending) {
-            return Err(ConfigError { field: "ais.max_pending".into(), problem: format!("{} is outside 1..=100000", self.ais.max_pending) });
+            return Err(ConfigError {
+                field: "ais.max_pending".into(),
+                problem: format!("{} is outside 1..=100000", self.ais.max_pending),
+            });
         }
         let l = &self.limits;
         in_open_closed("limits.max_speed_mps", l.max_speed_mps, 0.0, 1000.0)?;

@@ -128,7 +128,11 @@ pub(crate) fn parse_time_of_day(t: &str) -> Result<f64, Reason> {
         Some((i, f)) => (i, f),
         None => (t, ""),
     };
-    if int_part.len() != 6 || !int_part.bytes().all(|c| c.is_ascii_digit()) || !frac.bytes().all(|c| c.is_ascii_digit()) || frac.len() > 9 {
+    if int_part.len() != 6
+        || !int_part.bytes().all(|c| c.is_ascii_digit())
+        || !frac.bytes().all(|c| c.is_ascii_digit())
+        || frac.len() > 9
+    {
         return Err(Reason::BadField);
     }
     let n = |s: &str| s.parse::<u32>().unwrap_or(99);

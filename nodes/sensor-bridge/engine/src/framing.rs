@@ -112,7 +112,11 @@ impl LineFramer {
             self.buf.push(b);
             if self.buf.len() > max_line_length {
                 self.buf.truncate(max_line_length);
-                out.push(FramedLine { bytes: std::mem::take(&mut self.buf), early: Some(Reason::TooLong), cut_by_next: false });
+                out.push(FramedLine {
+                    bytes: std::mem::take(&mut self.buf),
+                    early: Some(Reason::TooLong),
+                    cut_by_next: false,
+                });
                 self.discarding = true;
                 self.in_tag = false;
                 self.in_comment = false;
@@ -153,11 +157,7 @@ pub(crate) enum DatagramHeader<'a> {
 pub(crate) fn datagram_header(bytes: &[u8]) -> (DatagramHeader<'_>, &[u8]) {
     if bytes.len() >= 6 && bytes[5] == 0 && bytes[..5].iter().all(u8::is_ascii_alphabetic) {
         let tag = std::str::from_utf8(&bytes[..5]).unwrap_or("");
-        if tag == "UdPbC" {
-            (DatagramHeader::UdPbC, &bytes[6..])
-        } else {
-            (DatagramHeader::Other(tag), &bytes[6..])
-        }
+        if tag == "UdPbC" { (DatagramHeader::UdPbC, &bytes[6..]) } else { (DatagramHeader::Other(tag), &bytes[6..]) }
     } else {
         (DatagramHeader::None, bytes)
     }
@@ -212,7 +212,11 @@ pub(crate) fn parse_tag_block(content: &str) -> Result<TagBlock, Reason> {
                     return Err(Reason::BadTagBlock);
                 }
                 let n: i64 = v.parse().map_err(|_| Reason::BadTagBlock)?;
-                tag.unix_time_ns = Some(if n > 100_000_000_000 { n.saturating_mul(1_000_000) } else { n.saturating_mul(1_000_000_000) });
+                tag.unix_time_ns = Some(if n > 100_000_000_000 {
+                    n.saturating_mul(1_000_000)
+                } else {
+                    n.saturating_mul(1_000_000_000)
+                });
             }
             "g" => {
                 let mut parts = v.split('-');
@@ -244,9 +248,16 @@ pub(crate) struct SplitLine<'a> {
 ///
 /// `checksum_required` is the policy for `$` sentences; TAG-block lines and
 /// `!` lines always need a checksum (`from_udpbc` lines too).
-pub(crate) fn split_line(line: &str, cut_by_next: bool, checksum_required: bool, from_udpbc: bool, max_sentence_length: usize) -> Result<SplitLine<'_>, Reason> {
+pub(crate) fn split_line(
+    line: &str,
+    cut_by_next: bool,
+    checksum_required: bool,
+    from_udpbc: bool,
+    max_sentence_length: usize,
+) -> Result<SplitLine<'_>, Reason> {
     let (tag, rest) = if let Some(after) = line.strip_prefix('\\') {
-        let (content, rest) = after.split_once('\\').ok_or(if cut_by_next { Reason::Truncated } else { Reason::BadTagBlock })?;
+        let (content, rest) =
+            after.split_once('\\').ok_or(if cut_by_next { Reason::Truncated } else { Reason::BadTagBlock })?;
         (Some(parse_tag_block(content)?), rest)
     } else {
         (None, line)
@@ -371,7 +382,14 @@ mod tests {
         assert_eq!(split_line("$GPHDT,1.0,T*0", false, true, false, 102), Err(Reason::Truncated));
         assert_eq!(split_line("$GPHDT,1.0,T*35", false, true, false, 102), Err(Reason::BadChecksum));
         assert_eq!(split_line("$GPHDT,1.0,T*34,x", false, true, false, 102), Err(Reason::TrailingData));
-        let ais = split_line("!AIVDM,1,1,,A,15RTgt0PAso;90TKcjM8h6g208CQ,0*4A,d-122,S1458,r003669945,1218065242", false, true, false, 102).unwrap();
+        let ais = split_line(
+            "!AIVDM,1,1,,A,15RTgt0PAso;90TKcjM8h6g208CQ,0*4A,d-122,S1458,r003669945,1218065242",
+            false,
+            true,
+            false,
+            102,
+        )
+        .unwrap();
         assert_eq!(ais.sentence, "!AIVDM,1,1,,A,15RTgt0PAso;90TKcjM8h6g208CQ,0*4A");
         assert_eq!(split_line("GPHDT,1.0,T*34", false, true, false, 102), Err(Reason::NotNmea));
     }

@@ -92,10 +92,12 @@ mod nmea;
 mod reason;
 pub mod units;
 
-pub use bridge::{Counters, Input, InputCounters, LogDecision, Output, SensorBridge, SourceId, UNKNOWN_ALTITUDE_VARIANCE_M2};
+pub use bridge::{
+    Counters, Input, InputCounters, LogDecision, Output, SensorBridge, SourceId, UNKNOWN_ALTITUDE_VARIANCE_M2,
+};
 pub use config::{
-    AisConfig, BridgeConfig, ChecksumPolicy, ConfigError, DepthConfig, FramingConfig, GnssConfig, HEALTH_STREAMS, HeadingConfig, HealthConfig,
-    LimitsConfig, LogConfig, VesselConfig, WaterSpeedConfig,
+    AisConfig, BridgeConfig, ChecksumPolicy, ConfigError, DepthConfig, FramingConfig, GnssConfig, HEALTH_STREAMS,
+    HeadingConfig, HealthConfig, LimitsConfig, LogConfig, VesselConfig, WaterSpeedConfig,
 };
 pub use fields::Date;
 pub use framing::TagBlock;

@@ -44,9 +44,10 @@ impl LogClock {
         }
         if let Some(after) = text.strip_prefix('\\')
             && let Some((content, _)) = after.split_once('\\')
-                && let Ok(Some(ns)) = parse_tag_block(content).map(|t| t.unix_time_ns) {
-                    return Some(Time::from_nanos(ns));
-                }
+            && let Ok(Some(ns)) = parse_tag_block(content).map(|t| t.unix_time_ns)
+        {
+            return Some(Time::from_nanos(ns));
+        }
         let split = split_line(text, false, false, false, usize::MAX).ok()?;
         let frame = nmea_0183_rs::parse_frame(split.sentence).ok()?;
         let f = Fields::new(&frame.fields);

@@ -10,7 +10,9 @@
 use crate::config::BridgeConfig;
 use crate::fields::{Date, Fields, parse_coordinate, parse_ddmmyy, parse_time_of_day};
 use crate::reason::Reason;
-use crate::units::{FATHOM_M, FOOT_M, KMH_MPS, KNOT_MPS, MPH_MPS, NAUTICAL_MILE_M, deg_per_min_to_radps, deg_to_rad, wrap_2pi};
+use crate::units::{
+    FATHOM_M, FOOT_M, KMH_MPS, KNOT_MPS, MPH_MPS, NAUTICAL_MILE_M, deg_per_min_to_radps, deg_to_rad, wrap_2pi,
+};
 use nmea_0183_rs::{NmeaFrame, NmeaSentence};
 use usv_msgs::sensor_msgs::NavSatStatus;
 use usv_msgs::usv::{Depth, GnssVelocity, Heading, WaterSpeed, Wind};
@@ -93,10 +95,20 @@ pub(crate) enum Observation {
     WaterSpeed(WaterSpeedObs),
     /// VLW: total and trip distance through water \[m\].
     Distance(f64, f64),
-    Wind { direction_rad: f64, speed_mps: f64, reference: u8 },
+    Wind {
+        direction_rad: f64,
+        speed_mps: f64,
+        reference: u8,
+    },
     Depth(DepthObs),
-    Rudder { starboard: Option<f64>, port: Option<f64> },
-    Current { set_rad: f64, drift_mps: f64 },
+    Rudder {
+        starboard: Option<f64>,
+        port: Option<f64>,
+    },
+    Current {
+        set_rad: f64,
+        drift_mps: f64,
+    },
 }
 
 pub(crate) type Decoded = Result<Vec<Observation>, Reason>;
@@ -369,9 +381,15 @@ fn rmc(s: &nmea_0183_rs::nmea::Rmc, f: &Fields, talker: &str, cfg: &BridgeConfig
         })
         .collect();
     if let Some(sog) = sog
-        && let Ok(cog) = course_speed(cog, sog) {
-            obs.push(Observation::Velocity(VelocityObs { rank: 0, cog_rad: cog, sog_mps: sog, mode: velocity_mode(mode)? }));
-        }
+        && let Ok(cog) = course_speed(cog, sog)
+    {
+        obs.push(Observation::Velocity(VelocityObs {
+            rank: 0,
+            cog_rad: cog,
+            sog_mps: sog,
+            mode: velocity_mode(mode)?,
+        }));
+    }
     if obs.is_empty() {
         return Err(Reason::NotGnssFix);
     }
@@ -474,7 +492,12 @@ fn zda(_s: &nmea_0183_rs::nmea::Zda, f: &Fields) -> Decoded {
 
 fn true_heading(raw_deg: f64, correction_rad: f64, reference: u8, source: u8) -> Result<Vec<Observation>, Reason> {
     let raw = direction(raw_deg)?;
-    Ok(vec![Observation::Heading(HeadingObs { heading_rad: wrap_2pi(raw + correction_rad), raw_rad: raw, reference, source })])
+    Ok(vec![Observation::Heading(HeadingObs {
+        heading_rad: wrap_2pi(raw + correction_rad),
+        raw_rad: raw,
+        reference,
+        source,
+    })])
 }
 
 /// HDT: `heading,T` (degrees true, from a gyro or GNSS compass).
@@ -556,7 +579,11 @@ fn vhw(f: &Fields, cfg: &BridgeConfig) -> Decoded {
         (None, None) => return Err(Reason::EmptyFields),
     };
     let m = cfg.limits.max_speed_mps;
-    Ok(vec![Observation::WaterSpeed(WaterSpeedObs { longitudinal_mps: check_range(v, -m, m)?, transverse_mps: None, source: WaterSpeed::SOURCE_VHW })])
+    Ok(vec![Observation::WaterSpeed(WaterSpeedObs {
+        longitudinal_mps: check_range(v, -m, m)?,
+        transverse_mps: None,
+        source: WaterSpeed::SOURCE_VHW,
+    })])
 }
 
 /// VBW: `longWater,transWater,A/V,longGround,transGround,A/V[,sternTransWater,A/V,sternTransGround,A/V]`
@@ -578,7 +605,11 @@ fn vbw(s: &nmea_0183_rs::nmea::Vbw, f: &Fields, cfg: &BridgeConfig) -> Decoded {
     for i in [3, 4] {
         f.num(i)?;
     }
-    Ok(vec![Observation::WaterSpeed(WaterSpeedObs { longitudinal_mps: lon, transverse_mps: tr, source: WaterSpeed::SOURCE_VBW })])
+    Ok(vec![Observation::WaterSpeed(WaterSpeedObs {
+        longitudinal_mps: lon,
+        transverse_mps: tr,
+        source: WaterSpeed::SOURCE_VBW,
+    })])
 }
 
 /// VLW: `totalWater,N,tripWater,N[,totalGround,N,tripGround,N]` (nautical miles).

@@ -49,20 +49,14 @@ mod tests {
 
     #[test]
     fn wrap_tables() {
-        let cases_2pi = [
-            (0.0, 0.0),
-            (TAU, 0.0),
-            (-0.5 * PI, 1.5 * PI),
-            (3.0 * PI, PI),
-            (-1e-18, 0.0),
-            (f64::NAN, 0.0),
-        ];
+        let cases_2pi = [(0.0, 0.0), (TAU, 0.0), (-0.5 * PI, 1.5 * PI), (3.0 * PI, PI), (-1e-18, 0.0), (f64::NAN, 0.0)];
         for (a, want) in cases_2pi {
             let got = wrap_2pi(a);
             assert!((got - want).abs() < 1e-12, "wrap_2pi({a}) = {got}, want {want}");
             assert!((0.0..TAU).contains(&got));
         }
-        let cases_pi = [(PI, PI), (-PI, PI), (1.5 * PI, -0.5 * PI), (359f64.to_radians() - 1f64.to_radians(), -2f64.to_radians())];
+        let cases_pi =
+            [(PI, PI), (-PI, PI), (1.5 * PI, -0.5 * PI), (359f64.to_radians() - 1f64.to_radians(), -2f64.to_radians())];
         for (a, want) in cases_pi {
             let got = wrap_pi(a);
             assert!((got - want).abs() < 1e-12, "wrap_pi({a}) = {got}, want {want}");

@@ -89,13 +89,23 @@ fn field(line: &str, i: usize) -> &str {
 fn explain_position(l: &Latest, theirs: (f64, f64)) -> Option<&'static str> {
     let c = &l.cycle;
     let ours_ty = sentence_type(&l.fix_line);
-    if matches!(ours_ty, "RMC" | "GLL" | "GNS") && c.iter().any(|r| sentence_type(&r.text) == "GGA" && r.reason == "superseded" && field(&r.text, 1) == field(&l.fix_line, 1)) {
+    if matches!(ours_ty, "RMC" | "GLL" | "GNS")
+        && c.iter().any(|r| {
+            sentence_type(&r.text) == "GGA" && r.reason == "superseded" && field(&r.text, 1) == field(&l.fix_line, 1)
+        })
+    {
         return Some("first epoch of a file published from RMC/GLL (it preceded the input's first GGA)");
     }
     if let Some(f) = &l.fix {
-        let other_same_epoch = c.iter().any(|r| matches!(sentence_type(&r.text), "GGA" | "RMC" | "GLL" | "GNS") && !r.fix && matches!(r.reason.as_str(), "" | "superseded"));
+        let other_same_epoch = c.iter().any(|r| {
+            matches!(sentence_type(&r.text), "GGA" | "RMC" | "GLL" | "GNS")
+                && !r.fix
+                && matches!(r.reason.as_str(), "" | "superseded")
+        });
         if (f.latitude - theirs.0).abs() < 2e-6 && (f.longitude - theirs.1).abs() < 2e-6 && other_same_epoch {
-            return Some("same epoch in sentences of different precision: gpsd keeps the last, we the best-ranked (GGA)");
+            return Some(
+                "same epoch in sentences of different precision: gpsd keeps the last, we the best-ranked (GGA)",
+            );
         }
     }
     if c.iter().any(|r| r.reason == "not_gnss_fix") {
@@ -104,7 +114,10 @@ fn explain_position(l: &Latest, theirs: (f64, f64)) -> Option<&'static str> {
     if c.iter().any(|r| r.text.starts_with("$P") && r.reason == "unknown_sentence") {
         return Some("gpsd position from a proprietary sentence");
     }
-    if c.iter().any(|r| matches!(sentence_type(&r.text), "GGA" | "RMC" | "GLL" | "GNS") && matches!(r.reason.as_str(), "bad_field" | "out_of_range")) {
+    if c.iter().any(|r| {
+        matches!(sentence_type(&r.text), "GGA" | "RMC" | "GLL" | "GNS")
+            && matches!(r.reason.as_str(), "bad_field" | "out_of_range")
+    }) {
         return Some("position sentence rejected for a malformed field (gpsd uses the rest of it)");
     }
     None
@@ -113,28 +126,44 @@ fn explain_position(l: &Latest, theirs: (f64, f64)) -> Option<&'static str> {
 fn explain_speed(l: &Latest) -> Option<&'static str> {
     let c = &l.cycle;
     let speed_sentences: Vec<&LineRec> = c.iter().filter(|r| matches!(sentence_type(&r.text), "RMC" | "VTG")).collect();
-    if c.iter().any(|r| matches!(sentence_type(&r.text), "RMC" | "VTG") && matches!(r.reason.as_str(), "bad_field" | "out_of_range")) {
+    if c.iter().any(|r| {
+        matches!(sentence_type(&r.text), "RMC" | "VTG") && matches!(r.reason.as_str(), "bad_field" | "out_of_range")
+    }) {
         return Some("speed sentence rejected for a malformed field (gpsd uses the rest of it)");
     }
     if let Some(r) = c.iter().rev().find(|r| r.vel) {
         // We published a velocity this cycle: it must be the sentence's own
         // value; gpsd's TPV speed sometimes is its own estimate instead.
-        let (kn, kmh) = if sentence_type(&r.text) == "RMC" { (field(&r.text, 7), "") } else { (field(&r.text, 5), field(&r.text, 7)) };
-        let sentence_mps = kn.parse::<f64>().map(|k| k * KNOT_MPS).or_else(|_| kmh.parse::<f64>().map(|k| k / 3.6)).ok();
+        let (kn, kmh) = if sentence_type(&r.text) == "RMC" {
+            (field(&r.text, 7), "")
+        } else {
+            (field(&r.text, 5), field(&r.text, 7))
+        };
+        let sentence_mps =
+            kn.parse::<f64>().map(|k| k * KNOT_MPS).or_else(|_| kmh.parse::<f64>().map(|k| k / 3.6)).ok();
         let ours = l.vel.as_ref().map(|v| v.speed_over_ground_mps);
         return match (sentence_mps, ours) {
-            (Some(s), Some(o)) if (s - o).abs() < 1e-9 => Some("gpsd's TPV speed is its own estimate, not the sentence's value (ours is the sentence's)"),
+            (Some(s), Some(o)) if (s - o).abs() < 1e-9 => {
+                Some("gpsd's TPV speed is its own estimate, not the sentence's value (ours is the sentence's)")
+            }
             _ => None,
         };
     }
     let no_course = speed_sentences.iter().any(|r| {
-        let (course, speed) = if sentence_type(&r.text) == "RMC" { (field(&r.text, 8), field(&r.text, 7)) } else { (field(&r.text, 1), field(&r.text, 5)) };
+        let (course, speed) = if sentence_type(&r.text) == "RMC" {
+            (field(&r.text, 8), field(&r.text, 7))
+        } else {
+            (field(&r.text, 1), field(&r.text, 5))
+        };
         course.is_empty() && !speed.is_empty()
     });
     if no_course {
         return Some("speed without course: no GnssVelocity (it has no course_valid flag)");
     }
-    if speed_sentences.iter().all(|r| r.reason == "status_invalid" || r.reason == "empty_fields" || r.reason == "superseded") {
+    if speed_sentences
+        .iter()
+        .all(|r| r.reason == "status_invalid" || r.reason == "empty_fields" || r.reason == "superseded")
+    {
         return Some("gpsd derives speed from successive fixes when the cycle's sentences give none");
     }
     None
@@ -145,7 +174,8 @@ fn compare_tpv(a: &mut Agreement, ctx: &str, j: &serde_json::Value, l: &mut Late
     let time = j.get("time").and_then(|v| v.as_str()).map(str::to_owned);
     if num("mode").unwrap_or(0.0) >= 2.0 {
         if let (Some(lat), Some(lon)) = (num("lat"), num("lon")) {
-            let ok = l.fix.as_ref().is_some_and(|f| (f.latitude - lat).abs() < 5e-7 && (f.longitude - lon).abs() < 5e-7);
+            let ok =
+                l.fix.as_ref().is_some_and(|f| (f.latitude - lat).abs() < 5e-7 && (f.longitude - lon).abs() < 5e-7);
             if ok {
                 a.check(ctx, "lat/lon", true, (), ());
             } else if let Some(why) = explain_position(l, (lat, lon)) {
@@ -160,7 +190,9 @@ fn compare_tpv(a: &mut Agreement, ctx: &str, j: &serde_json::Value, l: &mut Late
                 } else if !ok || matches!(sentence_type(&l.fix_line), "RMC" | "GLL") {
                     // position already explained, or our fix is from a sentence without altitude
                     a.convention("altitude of a fix from RMC/GLL (no altitude in the sentence)");
-                } else if f.position_covariance[8] == UNKNOWN_ALTITUDE_VARIANCE_M2 && msl.is_some_and(|m| (m - f.altitude).abs() < 1e-3) {
+                } else if f.position_covariance[8] == UNKNOWN_ALTITUDE_VARIANCE_M2
+                    && msl.is_some_and(|m| (m - f.altitude).abs() < 1e-3)
+                {
                     // The sentence gave no geoid separation: gpsd adds the
                     // separation of its own geoid model, we publish the MSL
                     // altitude as received (and mark the vertical variance unknown).
@@ -171,11 +203,19 @@ fn compare_tpv(a: &mut Agreement, ctx: &str, j: &serde_json::Value, l: &mut Late
             }
             // Our covariance from GST must carry gpsd's decode of that GST.
             if let (Some(f), Some(g)) = (&l.fix, &l.gst_at_fix)
-                && f.position_covariance_type == NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN {
-                    let gn = |k: &str| g.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
-                    let ok = (f.position_covariance[0].sqrt() - gn("lon")).abs() < 1e-6 && (f.position_covariance[4].sqrt() - gn("lat")).abs() < 1e-6;
-                    a.check(ctx, "GST sigma", ok, (f.position_covariance[0].sqrt(), f.position_covariance[4].sqrt()), (gn("lon"), gn("lat")));
-                }
+                && f.position_covariance_type == NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN
+            {
+                let gn = |k: &str| g.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+                let ok = (f.position_covariance[0].sqrt() - gn("lon")).abs() < 1e-6
+                    && (f.position_covariance[4].sqrt() - gn("lat")).abs() < 1e-6;
+                a.check(
+                    ctx,
+                    "GST sigma",
+                    ok,
+                    (f.position_covariance[0].sqrt(), f.position_covariance[4].sqrt()),
+                    (gn("lon"), gn("lat")),
+                );
+            }
         }
         if let Some(speed) = num("speed") {
             let ok = l.vel.as_ref().is_some_and(|v| (v.speed_over_ground_mps - speed).abs() < 6e-4);
@@ -225,7 +265,9 @@ fn compare_att(a: &mut Agreement, ctx: &str, j: &serde_json::Value, l: &Latest) 
     }
     if let Some(h) = num("mheading") {
         match &l.mag_heading {
-            Some(x) => a.check(ctx, "mheading", close(x.raw_heading_rad.to_degrees(), h), x.raw_heading_rad.to_degrees(), h),
+            Some(x) => {
+                a.check(ctx, "mheading", close(x.raw_heading_rad.to_degrees(), h), x.raw_heading_rad.to_degrees(), h)
+            }
             None => a.check(ctx, "mheading", false, "no magnetic heading", h),
         }
     }
@@ -256,14 +298,24 @@ fn compare_ais_json(a: &mut Agreement, ctx: &str, j: &serde_json::Value, l: &mut
             // (possibly none); we publish only complete A+B pairs.
             a.convention("type 24 published by gpsd before both parts were seen");
         }
-        None => a.check(ctx, "ais message", false, format!("none; lines not decoded: {:?}", l.rejected_since_json), format!("type {ty} mmsi {mmsi}")),
+        None => a.check(
+            ctx,
+            "ais message",
+            false,
+            format!("none; lines not decoded: {:?}", l.rejected_since_json),
+            format!("type {ty} mmsi {mmsi}"),
+        ),
     }
 }
 
 #[test]
 fn gpsd_daemon_chk_files_agree() {
     let dir = data_dir().join("gpsd/daemon");
-    let mut files: Vec<_> = std::fs::read_dir(&dir).expect("dir").map(|e| e.expect("e").path()).filter(|p| p.to_string_lossy().ends_with(".chk")).collect();
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("dir")
+        .map(|e| e.expect("e").path())
+        .filter(|p| p.to_string_lossy().ends_with(".chk"))
+        .collect();
     files.sort();
     let mut total = Agreement::default();
     for f in files {
@@ -281,7 +333,13 @@ fn gpsd_daemon_chk_files_agree() {
                     Some("TPV") => compare_tpv(&mut a, &ctx, &j, &mut l),
                     Some("GST") => l.gst = Some(j.clone()),
                     Some("ATT") => compare_att(&mut a, &ctx, &j, &l),
-                    Some("AIS") => compare_ais_json(&mut a, &ctx, &j, &mut l, j.get("scaled").and_then(|v| v.as_bool()).unwrap_or(false)),
+                    Some("AIS") => compare_ais_json(
+                        &mut a,
+                        &ctx,
+                        &j,
+                        &mut l,
+                        j.get("scaled").and_then(|v| v.as_bool()).unwrap_or(false),
+                    ),
                     _ => {}
                 }
                 l.rejected_since_json.clear();
@@ -298,9 +356,20 @@ fn gpsd_daemon_chk_files_agree() {
             *total.convention.entry(k).or_default() += v;
         }
     }
-    println!("\nALL gpsd daemon .chk: {}/{} agree ({:.3} %), conventions {:?}", total.agreed, total.checks, total.rate(), total.convention);
+    println!(
+        "\nALL gpsd daemon .chk: {}/{} agree ({:.3} %), conventions {:?}",
+        total.agreed,
+        total.checks,
+        total.rate(),
+        total.convention
+    );
     assert!(total.checks > 5_000, "too few comparisons: {}", total.checks);
-    assert!(total.disagreements.is_empty(), "{} disagreements, first: {:?}", total.disagreements.len(), total.disagreements.first());
+    assert!(
+        total.disagreements.is_empty(),
+        "{} disagreements, first: {:?}",
+        total.disagreements.len(),
+        total.disagreements.first()
+    );
 }
 
 /// sample.aivdm against gpsd's scaled JSON (`.js.chk`) and unscaled pipe
@@ -383,14 +452,20 @@ fn gpsd_sample_aivdm_agrees() {
         let t = &ours[next + k];
         next += k + 1;
         let j = match ty {
-            1..=3 => serde_json::json!({"type": ty, "mmsi": mmsi, "status": f[3].parse::<f64>().ok(), "turn": f[4].parse::<f64>().ok(),
+            1..=3 => {
+                serde_json::json!({"type": ty, "mmsi": mmsi, "status": f[3].parse::<f64>().ok(), "turn": f[4].parse::<f64>().ok(),
                 "speed": f[5].parse::<f64>().ok(), "accuracy": f[6] == "1", "lon": f[7].parse::<f64>().ok(), "lat": f[8].parse::<f64>().ok(),
-                "course": f[9].parse::<f64>().ok(), "heading": f[10].parse::<f64>().ok()}),
-            5 => serde_json::json!({"type": ty, "mmsi": mmsi, "imo": f[3].parse::<f64>().ok(), "callsign": f[5], "shipname": f[6],
+                "course": f[9].parse::<f64>().ok(), "heading": f[10].parse::<f64>().ok()})
+            }
+            5 => {
+                serde_json::json!({"type": ty, "mmsi": mmsi, "imo": f[3].parse::<f64>().ok(), "callsign": f[5], "shipname": f[6],
                 "shiptype": f[7].parse::<f64>().ok(), "to_bow": f[8].parse::<f64>().ok(), "to_stern": f[9].parse::<f64>().ok(),
-                "to_port": f[10].parse::<f64>().ok(), "to_starboard": f[11].parse::<f64>().ok(), "draught": f[14].parse::<f64>().ok(), "destination": f[15]}),
-            18 => serde_json::json!({"type": ty, "mmsi": mmsi, "speed": f[4].parse::<f64>().ok(), "accuracy": f[5] == "1",
-                "lon": f[6].parse::<f64>().ok(), "lat": f[7].parse::<f64>().ok(), "course": f[8].parse::<f64>().ok(), "heading": f[9].parse::<f64>().ok()}),
+                "to_port": f[10].parse::<f64>().ok(), "to_starboard": f[11].parse::<f64>().ok(), "draught": f[14].parse::<f64>().ok(), "destination": f[15]})
+            }
+            18 => {
+                serde_json::json!({"type": ty, "mmsi": mmsi, "speed": f[4].parse::<f64>().ok(), "accuracy": f[5] == "1",
+                "lon": f[6].parse::<f64>().ok(), "lat": f[7].parse::<f64>().ok(), "course": f[8].parse::<f64>().ok(), "heading": f[9].parse::<f64>().ok()})
+            }
             _ => serde_json::json!({"type": ty, "mmsi": mmsi}),
         };
         compare_ais(&mut p, &ctx, &j, t, false, 2e-7);

@@ -43,7 +43,9 @@ fn libais_typeexamples_agree() {
                 a.convention("type-24 part A alone is held until its part B");
             }
             (true, None) => a.check(&ctx, "ais message", false, n.reason.clone(), ty),
-            (false, t) => a.check(&ctx, "ignored type", t.is_none() && n.reason == "ais_unsupported_type", n.reason.clone(), ty),
+            (false, t) => {
+                a.check(&ctx, "ignored type", t.is_none() && n.reason == "ais_unsupported_type", n.reason.clone(), ty)
+            }
         }
     }
     a.report("libais typeexamples");
@@ -67,7 +69,11 @@ fn libais_tagblock_agrees() {
         // message, the group tag of its first line is compared (libais does).
         let first_line_of_message = |o: &Output| if let Output::Ais(t) = o { Some(t.clone()) } else { None };
         for t in out.iter().filter_map(first_line_of_message) {
-            let source_line = if line.contains("g:2-2-1604") { nmea.lines().next().unwrap_or("").to_owned() } else { line.to_owned() };
+            let source_line = if line.contains("g:2-2-1604") {
+                nmea.lines().next().unwrap_or("").to_owned()
+            } else {
+                line.to_owned()
+            };
             got.push((t, source_line));
         }
     }
@@ -80,14 +86,39 @@ fn libais_tagblock_agrees() {
         let ctx = format!("tagblock.json:{}", k + 1);
         compare_ais(&mut a, &ctx, j, t, true, 2e-5);
         let tag = tag_block(line).expect("has a TAG block").expect("valid TAG block");
-        a.check(&ctx, "tagblock_station", j["tagblock_station"].as_str() == tag.source.as_deref(), &tag.source, &j["tagblock_station"]);
+        a.check(
+            &ctx,
+            "tagblock_station",
+            j["tagblock_station"].as_str() == tag.source.as_deref(),
+            &tag.source,
+            &j["tagblock_station"],
+        );
         let ts = j["tagblock_timestamp"].as_str().unwrap_or("");
         // "2014-12-10T00:41:53.000000Z" → seconds since the epoch.
-        let want = sensor_bridge_engine::Date::new(ts[0..4].parse().unwrap_or(0), ts[5..7].parse().unwrap_or(0), ts[8..10].parse().unwrap_or(0))
-            .map(|d| d.days_since_epoch() * 86_400 + ts[11..13].parse::<i64>().unwrap_or(0) * 3600 + ts[14..16].parse::<i64>().unwrap_or(0) * 60 + ts[17..19].parse::<i64>().unwrap_or(0));
-        a.check(&ctx, "tagblock_timestamp", tag.unix_time_ns.map(|n| n / 1_000_000_000) == want, tag.unix_time_ns, want);
+        let want = sensor_bridge_engine::Date::new(
+            ts[0..4].parse().unwrap_or(0),
+            ts[5..7].parse().unwrap_or(0),
+            ts[8..10].parse().unwrap_or(0),
+        )
+        .map(|d| {
+            d.days_since_epoch() * 86_400
+                + ts[11..13].parse::<i64>().unwrap_or(0) * 3600
+                + ts[14..16].parse::<i64>().unwrap_or(0) * 60
+                + ts[17..19].parse::<i64>().unwrap_or(0)
+        });
+        a.check(
+            &ctx,
+            "tagblock_timestamp",
+            tag.unix_time_ns.map(|n| n / 1_000_000_000) == want,
+            tag.unix_time_ns,
+            want,
+        );
         if let Some(g) = j.get("tagblock_group") {
-            let want = (g["sentence"].as_u64().unwrap_or(0) as u32, g["groupsize"].as_u64().unwrap_or(0) as u32, g["id"].as_u64().unwrap_or(0) as u32);
+            let want = (
+                g["sentence"].as_u64().unwrap_or(0) as u32,
+                g["groupsize"].as_u64().unwrap_or(0) as u32,
+                g["id"].as_u64().unwrap_or(0) as u32,
+            );
             a.check(&ctx, "tagblock_group", tag.group == Some(want), tag.group, want);
         }
     }

@@ -13,7 +13,8 @@ use usv_msgs::usv::NmeaSentence as N;
 
 fn corpus_files() -> Vec<PathBuf> {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        let mut entries: Vec<_> = std::fs::read_dir(dir).expect("tests/data").map(|e| e.expect("entry").path()).collect();
+        let mut entries: Vec<_> =
+            std::fs::read_dir(dir).expect("tests/data").map(|e| e.expect("entry").path()).collect();
         entries.sort();
         for p in entries {
             if p.is_dir() {
@@ -102,7 +103,10 @@ fn every_recording_runs_clean() {
     let files = corpus_files();
     assert!(files.len() >= 70, "corpus incomplete: {} files", files.len());
     let mut total = Tally::default();
-    println!("\n{:<52} {:>7} {:>7} {:>7} {:>7} {:>5} {:>6}  top reasons", "file", "lines", "decoded", "ignored", "reject", "pend", "msgs");
+    println!(
+        "\n{:<52} {:>7} {:>7} {:>7} {:>7} {:>5} {:>6}  top reasons",
+        "file", "lines", "decoded", "ignored", "reject", "pend", "msgs"
+    );
     for f in &files {
         let bytes = std::fs::read(f).expect("read");
         let t = run(&bytes, &cfg, None);
@@ -115,7 +119,17 @@ fn every_recording_runs_clean() {
         let mut reasons: Vec<_> = t.reasons.iter().collect();
         reasons.sort_by(|a, b| b.1.cmp(a.1));
         let top: Vec<String> = reasons.iter().take(4).map(|(r, n)| format!("{r} {n}")).collect();
-        println!("{:<52} {:>7} {:>7} {:>7} {:>7} {:>5} {:>6}  {}", name, t.lines, t.decoded, t.ignored, t.rejected, t.pending, t.messages, top.join(", "));
+        println!(
+            "{:<52} {:>7} {:>7} {:>7} {:>7} {:>5} {:>6}  {}",
+            name,
+            t.lines,
+            t.decoded,
+            t.ignored,
+            t.rejected,
+            t.pending,
+            t.messages,
+            top.join(", ")
+        );
         total.lines += t.lines;
         total.decoded += t.decoded;
         total.ignored += t.ignored;
@@ -126,7 +140,16 @@ fn every_recording_runs_clean() {
             *total.reasons.entry(r).or_default() += n;
         }
     }
-    println!("{:<52} {:>7} {:>7} {:>7} {:>7} {:>5} {:>6}", format!("TOTAL ({} files)", files.len()), total.lines, total.decoded, total.ignored, total.rejected, total.pending, total.messages);
+    println!(
+        "{:<52} {:>7} {:>7} {:>7} {:>7} {:>5} {:>6}",
+        format!("TOTAL ({} files)", files.len()),
+        total.lines,
+        total.decoded,
+        total.ignored,
+        total.rejected,
+        total.pending,
+        total.messages
+    );
     println!("reasons over all files: {:?}", total.reasons);
     assert!(total.decoded > 8_000, "{total:?}");
 }
@@ -167,7 +190,8 @@ fn aerorust_nmea1_expected_types() {
     assert_eq!(log.lines().count(), expected.lines().count());
     println!("aerorust nmea1.log: {agree}/{n} lines agree ({:.2} %), {fixes} fixes", 100.0 * agree as f64 / n as f64);
     assert_eq!(agree, n);
-    let gga_with_fix = log.lines().filter(|l| l.starts_with("$GPGGA") && l.split(',').nth(6).is_some_and(|q| q != "0")).count();
+    let gga_with_fix =
+        log.lines().filter(|l| l.starts_with("$GPGGA") && l.split(',').nth(6).is_some_and(|q| q != "0")).count();
     assert_eq!(fixes, gga_with_fix, "one fix per GGA epoch with a fix (quality 0 lines give none)");
 }
 
@@ -186,7 +210,12 @@ fn nmea_navsat_driver_expected_fixes() {
             }
         }
     }
-    println!("nmea_navsat_driver nmea.log: {} fixes, latitude {:?}..{:?}", lats.len(), lats.iter().cloned().fold(f64::MAX, f64::min), lats.iter().cloned().fold(f64::MIN, f64::max));
+    println!(
+        "nmea_navsat_driver nmea.log: {} fixes, latitude {:?}..{:?}",
+        lats.len(),
+        lats.iter().cloned().fold(f64::MAX, f64::min),
+        lats.iter().cloned().fold(f64::MIN, f64::max)
+    );
     assert_eq!(lats.len(), 120);
     assert!(lats.iter().all(|l| (48.7733..=48.7734).contains(l)));
 }

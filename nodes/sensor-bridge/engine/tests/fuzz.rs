@@ -31,7 +31,9 @@ fn corpus() -> &'static Vec<Vec<u8>> {
     LINES.get_or_init(|| {
         let mut v = Vec::new();
         fn walk(dir: &std::path::Path, v: &mut Vec<Vec<u8>>) {
-            let mut entries: Vec<_> = std::fs::read_dir(dir).map(|r| r.filter_map(|e| e.ok()).map(|e| e.path()).collect()).unwrap_or_default();
+            let mut entries: Vec<_> = std::fs::read_dir(dir)
+                .map(|r| r.filter_map(|e| e.ok()).map(|e| e.path()).collect())
+                .unwrap_or_default();
             entries.sort();
             for p in entries {
                 if p.is_dir() {
@@ -55,8 +57,44 @@ fn corpus() -> &'static Vec<Vec<u8>> {
 }
 
 const TOKENS: &[&str] = &[
-    "", "1e400", "NaN", "-nan", "inf", "-0", "+", ".", "-1", "360.0", "400", "9999999999", "95", "4860.000", "9000.0001", "A", "V", "N", "E", "W", "T", "M",
-    "*", "$", "!", "\\", ",,,,,,,", "\u{e9}", "0x1F", "99.99", "-180.0", "18000.0", "235960", "246000", "320299", "9", "0", "5",
+    "",
+    "1e400",
+    "NaN",
+    "-nan",
+    "inf",
+    "-0",
+    "+",
+    ".",
+    "-1",
+    "360.0",
+    "400",
+    "9999999999",
+    "95",
+    "4860.000",
+    "9000.0001",
+    "A",
+    "V",
+    "N",
+    "E",
+    "W",
+    "T",
+    "M",
+    "*",
+    "$",
+    "!",
+    "\\",
+    ",,,,,,,",
+    "\u{e9}",
+    "0x1F",
+    "99.99",
+    "-180.0",
+    "18000.0",
+    "235960",
+    "246000",
+    "320299",
+    "9",
+    "0",
+    "5",
 ];
 
 #[derive(Debug, Clone)]
@@ -126,12 +164,14 @@ fn fix_checksum(line: &mut [u8]) {
     let start = line.iter().position(|&c| c == b'$' || c == b'!');
     let star = line.iter().rposition(|&c| c == b'*');
     if let (Some(s), Some(e)) = (start, star)
-        && s < e && e + 3 <= line.len() {
-            let cs = line[s + 1..e].iter().fold(0u8, |a, b| a ^ b);
-            let hex = format!("{cs:02X}");
-            line[e + 1] = hex.as_bytes()[0];
-            line[e + 2] = hex.as_bytes()[1];
-        }
+        && s < e
+        && e + 3 <= line.len()
+    {
+        let cs = line[s + 1..e].iter().fold(0u8, |a, b| a ^ b);
+        let hex = format!("{cs:02X}");
+        line[e + 1] = hex.as_bytes()[0];
+        line[e + 2] = hex.as_bytes()[1];
+    }
 }
 
 fn bridge_for(optional: bool) -> (SensorBridge, sensor_bridge_engine::SourceId) {

@@ -6,7 +6,9 @@ mod common;
 
 use common::*;
 use sensor_bridge_engine::units::{KMH_MPS, KNOT_MPS, NAUTICAL_MILE_M};
-use sensor_bridge_engine::{BridgeConfig, ChecksumPolicy, Input, LogClock, Output, Reason, SensorBridge, UNKNOWN_ALTITUDE_VARIANCE_M2};
+use sensor_bridge_engine::{
+    BridgeConfig, ChecksumPolicy, Input, LogClock, Output, Reason, SensorBridge, UNKNOWN_ALTITUDE_VARIANCE_M2,
+};
 use usv_msgs::builtin_interfaces::Time;
 use usv_msgs::sensor_msgs::{NavSatFix, NavSatStatus};
 use usv_msgs::usv::{Depth, GnssVelocity, Heading, NmeaSentence as N, WaterSpeed, Wind};
@@ -86,7 +88,11 @@ fn nasty_inputs() {
         ("# Name: test".to_owned(), I, "comment"),
         // not ours
         (nmea("$GPGSV,1,1,00"), I, "unknown_sentence"),
-        (nmea("$GNGGAH,073346.00,4004.73874301,N,11614.19077585,E,1,28,0.6,64.2831,M,8.4925,M,,"), I, "unknown_sentence"),
+        (
+            nmea("$GNGGAH,073346.00,4004.73874301,N,11614.19077585,E,1,28,0.6,64.2831,M,8.4925,M,,"),
+            I,
+            "unknown_sentence",
+        ),
         // no data
         (nmea("$GPHDT,,T"), I, "empty_fields"),
         (nmea("$GPGGA,,,,,,0,,,,M,,M,,"), I, "status_invalid"),
@@ -120,7 +126,10 @@ fn glued_sentences_and_resync() {
     let glued = format!("{}{}", nmea("$HEHDT,10.0,T"), nmea("$HEHDT,20.0,T"));
     let out = feed(&mut b, s, &glued, T0);
     assert_eq!(dispositions(&out), vec![(D, String::new()), (D, String::new())]);
-    let hs: Vec<f64> = out.iter().filter_map(|o| if let Output::Heading(h) = o { Some(h.heading_rad.to_degrees()) } else { None }).collect();
+    let hs: Vec<f64> = out
+        .iter()
+        .filter_map(|o| if let Output::Heading(h) = o { Some(h.heading_rad.to_degrees()) } else { None })
+        .collect();
     assert!(close(hs[0], 10.0) && close(hs[1], 20.0), "{hs:?}");
     // A sentence cut off by the next one: the first is truncated, the second decoded.
     let out = feed(&mut b, s, &format!("$HEHDT,30{}", nmea("$HEHDT,40.0,T")), T0);
@@ -134,7 +143,12 @@ fn glued_sentences_and_resync() {
     let d = dispositions(&out);
     assert_eq!((d.first(), d.last()), (Some(&(D, String::new())), Some(&(D, String::new()))), "{d:?}");
     assert!(d.len() >= 3 && d[1..d.len() - 1].iter().all(|x| *x == (R, "non_ascii".into())), "{d:?}");
-    let garbage = out.iter().find_map(|o| if let Output::Nmea(n) = o { (n.reason == "non_ascii").then(|| n.sentence.clone()) } else { None }).unwrap();
+    let garbage = out
+        .iter()
+        .find_map(
+            |o| if let Output::Nmea(n) = o { (n.reason == "non_ascii").then(|| n.sentence.clone()) } else { None },
+        )
+        .unwrap();
     assert!(garbage.starts_with("\\xB5b"), "{garbage}");
     // An over-long line, then normal service.
     let mut long = vec![b'$'; 1];
@@ -159,7 +173,11 @@ fn gga_fix_altitude_and_covariance() {
     assert_eq!(f.status, NavSatStatus { status: NavSatStatus::STATUS_FIX, service: NavSatStatus::SERVICE_GPS });
     assert_eq!(f.position_covariance_type, NavSatFix::COVARIANCE_TYPE_APPROXIMATED);
     let s = 0.9 * 4.0;
-    assert!(close(f.position_covariance[0], s * s) && close(f.position_covariance[4], s * s) && close(f.position_covariance[8], 4.0 * s * s));
+    assert!(
+        close(f.position_covariance[0], s * s)
+            && close(f.position_covariance[4], s * s)
+            && close(f.position_covariance[8], 4.0 * s * s)
+    );
     assert_eq!(f.header.frame_id, "gnss");
     assert_eq!(f.header.stamp, T0);
     // South / west, DGPS, GN talker, no geoid separation.
@@ -171,7 +189,10 @@ fn gga_fix_altitude_and_covariance() {
     assert!(close(f.altitude, 545.4));
     assert_eq!(f.position_covariance[8], UNKNOWN_ALTITUDE_VARIANCE_M2);
     // RTK, dead reckoning, simulator.
-    assert_eq!(fix(&one(&nmea("$GPGGA,123519,4807.038,N,01131.000,E,4,08,0.9,5.4,M,46.9,M,,")).2).status.status, NavSatStatus::STATUS_GBAS_FIX);
+    assert_eq!(
+        fix(&one(&nmea("$GPGGA,123519,4807.038,N,01131.000,E,4,08,0.9,5.4,M,46.9,M,,")).2).status.status,
+        NavSatStatus::STATUS_GBAS_FIX
+    );
     assert_eq!(one(&nmea("$GPGGA,123519,4807.038,N,01131.000,E,6,08,0.9,5.4,M,46.9,M,,")).1, "not_gnss_fix");
     assert_eq!(one(&nmea("$GPGGA,123519,4807.038,N,01131.000,E,8,08,0.9,5.4,M,46.9,M,,")).1, "not_gnss_fix");
 }
@@ -184,19 +205,32 @@ fn gst_covariance() {
     let o = feed(&mut b, s, &nmea("$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"), at(0.5));
     let f = fix(&o);
     assert_eq!(f.position_covariance_type, NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN);
-    assert_eq!((f.position_covariance[0], f.position_covariance[4], f.position_covariance[8]), (4.0, 1.0, 9.0), "ENU: east = σlon²");
+    assert_eq!(
+        (f.position_covariance[0], f.position_covariance[4], f.position_covariance[8]),
+        (4.0, 1.0, 9.0),
+        "ENU: east = σlon²"
+    );
     // An ellipse consistent with σlat/σlon: major 2 m along east (90°), minor 1 m → KNOWN.
     feed(&mut b, s, &nmea("$GPGST,123520,1.0,2.0,1.0,90.0,1.0,2.0,3.0"), at(1.0));
     let o = feed(&mut b, s, &nmea("$GPGGA,123520,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"), at(1.5));
     let f = fix(&o);
     assert_eq!(f.position_covariance_type, NavSatFix::COVARIANCE_TYPE_KNOWN);
-    assert!(close(f.position_covariance[0], 4.0) && close(f.position_covariance[4], 1.0) && f.position_covariance[1].abs() < 1e-12);
+    assert!(
+        close(f.position_covariance[0], 4.0)
+            && close(f.position_covariance[4], 1.0)
+            && f.position_covariance[1].abs() < 1e-12
+    );
     // 45°: correlated.
     feed(&mut b, s, &nmea("$GPGST,123521,1.0,2.0,1.0,45.0,,,3.0"), at(2.0));
     let o = feed(&mut b, s, &nmea("$GPGGA,123521,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"), at(2.5));
     let f = fix(&o);
     assert_eq!(f.position_covariance_type, NavSatFix::COVARIANCE_TYPE_KNOWN);
-    assert!(close(f.position_covariance[0], 2.5) && close(f.position_covariance[4], 2.5) && close(f.position_covariance[1], 1.5) && close(f.position_covariance[3], 1.5));
+    assert!(
+        close(f.position_covariance[0], 2.5)
+            && close(f.position_covariance[4], 2.5)
+            && close(f.position_covariance[1], 1.5)
+            && close(f.position_covariance[3], 1.5)
+    );
     // u-blox style: ellipse inconsistent with σlat/σlon → DIAGONAL from σlat/σlon.
     feed(&mut b, s, &nmea("$GNGST,123522,228650,2.5,2.4,126,0.98,1.0,3.1"), at(3.0));
     let o = feed(&mut b, s, &nmea("$GPGGA,123522,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"), at(3.5));
@@ -249,7 +283,11 @@ fn one_fix_per_epoch() {
     let mut n = 0;
     for k in 0..6 {
         let t = format!("1235{:02}", 10 + k);
-        let line = if k % 2 == 0 { nmea(&format!("$GPRMC,{t},A,4807.038,N,01131.000,E,0.0,0.0,230394,,")) } else { nmea(&format!("$GPGLL,4807.038,N,01131.000,E,{t},A")) };
+        let line = if k % 2 == 0 {
+            nmea(&format!("$GPRMC,{t},A,4807.038,N,01131.000,E,0.0,0.0,230394,,"))
+        } else {
+            nmea(&format!("$GPGLL,4807.038,N,01131.000,E,{t},A"))
+        };
         n += feed(&mut b, s, &line, at(k as f64)).iter().filter(|o| matches!(o, Output::Fix(_))).count();
     }
     assert_eq!(n, 6);
@@ -261,7 +299,10 @@ fn rmc_vtg_velocity() {
     assert_eq!(d, D);
     let v = vel(&o);
     assert!(close(v.speed_over_ground_mps, 22.4 * KNOT_MPS) && close(v.course_over_ground_rad, 84.4f64.to_radians()));
-    assert!(close(v.velocity_north_mps, 22.4 * KNOT_MPS * 84.4f64.to_radians().cos()) && close(v.velocity_east_mps, 22.4 * KNOT_MPS * 84.4f64.to_radians().sin()));
+    assert!(
+        close(v.velocity_north_mps, 22.4 * KNOT_MPS * 84.4f64.to_radians().cos())
+            && close(v.velocity_east_mps, 22.4 * KNOT_MPS * 84.4f64.to_radians().sin())
+    );
     assert_eq!(v.mode, GnssVelocity::MODE_UNKNOWN, "NMEA 2.1 RMC has no mode field");
     assert_eq!(fix(&o).position_covariance_type, NavSatFix::COVARIANCE_TYPE_UNKNOWN);
     // Mode D; course 360 → 0.
@@ -312,7 +353,11 @@ fn gns_gll_zda() {
 fn true_heading_and_gyro_error_sign() {
     let (_, _, o) = one(&nmea("$HEHDT,274.07,T"));
     let h = heading(&o);
-    assert!(close(h.heading_rad, 274.07f64.to_radians()) && close(h.raw_heading_rad, h.heading_rad) && h.correction_rad == 0.0);
+    assert!(
+        close(h.heading_rad, 274.07f64.to_radians())
+            && close(h.raw_heading_rad, h.heading_rad)
+            && h.correction_rad == 0.0
+    );
     assert_eq!((h.reference, h.source_sentence), (Heading::REFERENCE_TRUE, Heading::SOURCE_HDT));
     assert_eq!(h.header.frame_id, "base_link");
     // Gyro error 1° EAST: the gyro reads low, true = gyro + 1°.
@@ -365,7 +410,10 @@ fn rot_merged_into_heading() {
     assert_eq!(dispositions(&feed(&mut b, s, &nmea("$HEROT,-12.5,A"), at(0.0))), vec![(D, String::new())]);
     let o = feed(&mut b, s, &nmea("$HEHDT,10.0,T"), at(0.5));
     let h = heading(&o);
-    assert!(h.rate_of_turn_valid && close(h.rate_of_turn_radps, (-12.5f64).to_radians() / 60.0), "port turn is negative");
+    assert!(
+        h.rate_of_turn_valid && close(h.rate_of_turn_radps, (-12.5f64).to_radians() / 60.0),
+        "port turn is negative"
+    );
     // Older than heading.rot_max_age_s (1 s): not merged.
     let o = feed(&mut b, s, &nmea("$HEHDT,10.0,T"), at(1.6));
     assert!(!heading(&o).rate_of_turn_valid && heading(&o).rate_of_turn_radps == 0.0);
@@ -386,7 +434,11 @@ fn water_speed_vbw_transverse_and_vlw() {
     let w = o.iter().find_map(|o| if let Output::WaterSpeed(w) = o { Some(w.clone()) } else { None }).unwrap();
     assert!(close(w.longitudinal_mps, -KNOT_MPS) && close(w.transverse_mps, -0.5 * KNOT_MPS) && w.transverse_valid);
     assert_eq!(w.source_sentence, WaterSpeed::SOURCE_VBW);
-    assert!(w.distance_valid && close(w.total_distance_m, 1234.5 * NAUTICAL_MILE_M) && close(w.trip_distance_m, 12.25 * NAUTICAL_MILE_M));
+    assert!(
+        w.distance_valid
+            && close(w.total_distance_m, 1234.5 * NAUTICAL_MILE_M)
+            && close(w.trip_distance_m, 12.25 * NAUTICAL_MILE_M)
+    );
     // VLW older than water_speed.vlw_max_age_s (10 s): not merged.
     let o = feed(&mut b, s, &nmea("$VDVBW,1.0,0.2,A,,,V"), at(11.0));
     assert!(o.iter().any(|o| matches!(o, Output::WaterSpeed(w) if !w.distance_valid)));
@@ -407,7 +459,10 @@ fn wind() {
         let (d, r, o) = one(&nmea(line));
         assert_eq!(d, D, "{line}: {r}");
         let w = o.iter().find_map(|o| if let Output::Wind(w) = o { Some(w.clone()) } else { None }).unwrap();
-        assert!(close(w.direction_rad, dir.to_radians()) && close(w.speed_mps, speed) && w.reference == reference, "{line}: {w:?}");
+        assert!(
+            close(w.direction_rad, dir.to_radians()) && close(w.speed_mps, speed) && w.reference == reference,
+            "{line}: {w:?}"
+        );
     }
     assert_eq!(one(&nmea("$WIMWV,214.8,R,0.1,K,V")).1, "status_invalid");
     assert_eq!(one(&nmea("$WIMWV,214.8,X,0.1,K,A")).1, "bad_field");
@@ -430,7 +485,13 @@ fn depth_offset_sign() {
     cfg.vessel.draught_m = Some(1.2);
     // Positive offset: transducer → waterline. surface = 4.1 + 1.0; keel = surface − draught.
     let x = depth(cfg.clone(), "$IIDPT,4.1,1.0");
-    assert!(close(x.below_transducer_m, 4.1) && x.below_surface_valid && close(x.below_surface_m, 5.1) && x.below_keel_valid && close(x.below_keel_m, 5.1 - 1.2));
+    assert!(
+        close(x.below_transducer_m, 4.1)
+            && x.below_surface_valid
+            && close(x.below_surface_m, 5.1)
+            && x.below_keel_valid
+            && close(x.below_keel_m, 5.1 - 1.2)
+    );
     // Negative offset: transducer → keel. keel = 4.1 − 1.0; surface from the parameter.
     let x = depth(cfg.clone(), "$IIDPT,4.1,-1.0");
     assert!(close(x.below_keel_m, 3.1) && x.below_keel_valid && close(x.below_surface_m, 4.6));
@@ -457,7 +518,9 @@ fn rudder_and_current() {
     let (_, _, o) = one(&nmea("$IIRSA,10.5,A,-3.0,A"));
     assert!(o.iter().any(|o| matches!(o, Output::Rudder(r) if close(r.starboard_rad, 10.5f64.to_radians()) && close(r.port_rad, (-3f64).to_radians()) && r.starboard_valid && r.port_valid)));
     let (_, _, o) = one(&nmea("$IIRSA,-20.0,A,,V"));
-    assert!(o.iter().any(|o| matches!(o, Output::Rudder(r) if r.starboard_rad < 0.0 && !r.port_valid && r.port_rad == 0.0)));
+    assert!(
+        o.iter().any(|o| matches!(o, Output::Rudder(r) if r.starboard_rad < 0.0 && !r.port_valid && r.port_rad == 0.0))
+    );
     assert_eq!(one(&nmea("$IIRSA,,V,,V")).1, "status_invalid");
     assert_eq!(one(&nmea("$IIRSA,120.0,A,,V")).1, "out_of_range");
     let (_, _, o) = one(&nmea("$IIVDR,10.1,T,12.3,M,1.2,N"));
@@ -487,13 +550,28 @@ fn ais_multipart_interleaved_and_type24() {
     assert_eq!((targets[1].message_type, targets[1].channel.as_str()), (5, "B"));
     assert_eq!((targets[2].message_type, targets[2].channel.as_str()), (5, "A"));
     let t = &targets[2];
-    assert!(t.static_valid && t.mmsi == 369190000 && !t.position_valid && t.name == "MT.MITCHELL" && t.call_sign == "WDA9674", "{t:?}");
+    assert!(
+        t.static_valid
+            && t.mmsi == 369190000
+            && !t.position_valid
+            && t.name == "MT.MITCHELL"
+            && t.call_sign == "WDA9674",
+        "{t:?}"
+    );
     assert!(targets.iter().map(|t| t.seq).eq(0..3), "per-topic seq");
     // Class A position: fields and units.
     let p = &targets[0];
     assert_eq!((p.message_type, p.mmsi, p.navigation_status), (1, 371798000, 0));
-    assert!(p.position_valid && close(p.latitude_rad.to_degrees(), 48.38163333333333) && (p.longitude_rad.to_degrees() + 123.39538333333333).abs() < 1e-9);
-    assert!(close(p.speed_over_ground_mps, 12.3 * KNOT_MPS) && close(p.course_over_ground_rad, 224f64.to_radians()) && close(p.heading_rad, 215f64.to_radians()));
+    assert!(
+        p.position_valid
+            && close(p.latitude_rad.to_degrees(), 48.38163333333333)
+            && (p.longitude_rad.to_degrees() + 123.39538333333333).abs() < 1e-9
+    );
+    assert!(
+        close(p.speed_over_ground_mps, 12.3 * KNOT_MPS)
+            && close(p.course_over_ground_rad, 224f64.to_radians())
+            && close(p.heading_rad, 215f64.to_radians())
+    );
     assert!(!p.rate_of_turn_valid, "ROT indicator -127: turning left faster than 5°/30 s, no rate");
     // A fragment after the timeout is refused.
     feed(&mut b, s, &a1, at(10.0));
@@ -519,7 +597,11 @@ fn tag_blocks_and_udpbc_datagrams() {
     assert_eq!(dispositions(&out), vec![(D, String::new())]);
     assert!(matches!(&out[0], Output::Nmea(n) if n.sentence == line), "the sentence keeps its TAG block");
     // Bad TAG checksum, TAG without checksum, unclosed TAG.
-    for bad in [format!("\\s:GP0001*00\\{}", nmea("$GPHDT,1.0,T")), format!("\\s:GP0001\\{}", nmea("$GPHDT,1.0,T")), "\\s:GP0001*4A".to_owned()] {
+    for bad in [
+        format!("\\s:GP0001*00\\{}", nmea("$GPHDT,1.0,T")),
+        format!("\\s:GP0001\\{}", nmea("$GPHDT,1.0,T")),
+        "\\s:GP0001*4A".to_owned(),
+    ] {
         let out = feed(&mut b, s, &bad, T0);
         assert_eq!(dispositions(&out)[0].1, "bad_tag_block", "{bad}");
     }
@@ -547,7 +629,10 @@ fn tag_blocks_and_udpbc_datagrams() {
     assert_eq!(dispositions(&out), vec![(R, "unsupported_datagram".into())]);
     // tag_block() for the node and the tests.
     let t = sensor_bridge_engine::tag_block(&line).unwrap().unwrap();
-    assert_eq!((t.source.as_deref(), t.line_count, t.unix_time_ns), (Some("GP0001"), Some(12), Some(1_765_000_000_000_000_000)));
+    assert_eq!(
+        (t.source.as_deref(), t.line_count, t.unix_time_ns),
+        (Some("GP0001"), Some(12), Some(1_765_000_000_000_000_000))
+    );
 }
 
 #[test]
@@ -575,11 +660,18 @@ fn seq_health_counters_and_log_rate() {
     let out = b.step(Input::Tick, at(3.5));
     let Output::Health(h) = &out[0] else { panic!("{out:?}") };
     assert_eq!(h.inputs.len(), 2);
-    assert_eq!((h.inputs[0].name.as_str(), h.inputs[0].stale, h.inputs[0].received_count, h.inputs[0].rejected_count), ("serial:/dev/gyro", false, 3, 0));
+    assert_eq!(
+        (h.inputs[0].name.as_str(), h.inputs[0].stale, h.inputs[0].received_count, h.inputs[0].rejected_count),
+        ("serial:/dev/gyro", false, 3, 0)
+    );
     assert!(close(h.inputs[0].age_s, 1.5));
     assert!(h.inputs[1].stale && h.inputs[1].age_s == -1.0 && h.inputs[1].rejected_count == 2);
     let st = |name: &str| h.streams.iter().find(|s| s.name == name).unwrap().clone();
-    assert!(!st("sensors/heading").stale && st("sensors/heading").received_count == 3 && st("sensors/heading").rejected_count == 2);
+    assert!(
+        !st("sensors/heading").stale
+            && st("sensors/heading").received_count == 3
+            && st("sensors/heading").rejected_count == 2
+    );
     assert!(st("sensors/gnss/fix").stale && st("sensors/gnss/fix").age_s == -1.0);
     assert_eq!(h.streams.len(), 9);
     // Per-stream stale time (2 s for sensors/heading).
@@ -618,7 +710,11 @@ fn log_clock() {
     let t2 = c.observe(nmea("$GPGLL,4807.038,N,01131.000,E,000001,A").as_bytes()).unwrap();
     assert_eq!(t2.sec - t1.sec, 2);
     // RMC carries the date.
-    let t3 = c.observe(format!("{}\r\n", nmea("$GPRMC,123519.50,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W")).as_bytes()).unwrap();
+    let t3 = c
+        .observe(
+            format!("{}\r\n", nmea("$GPRMC,123519.50,A,4807.038,N,01131.000,E,022.4,084.4,230394,003.1,W")).as_bytes(),
+        )
+        .unwrap();
     assert_eq!(t3, Time { sec: 764_426_119, nanosec: 500_000_000 });
     assert!(c.date_known());
     // ZDA date; then a GGA after midnight rolls the date over.
@@ -627,7 +723,11 @@ fn log_clock() {
     assert_eq!(t5.sec - t4.sec, 1);
     assert_eq!(t5.sec, 1_735_689_600, "2025-01-01T00:00:00Z");
     // A TAG block c: wins.
-    let line = format!("{}{}", tag("c:1418169601,s:r1"), nmea("$GPGGA,120000,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,"));
+    let line = format!(
+        "{}{}",
+        tag("c:1418169601,s:r1"),
+        nmea("$GPGGA,120000,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,")
+    );
     assert_eq!(c.observe(line.as_bytes()), Some(Time { sec: 1_418_169_601, nanosec: 0 }));
     // Bad checksum: no time.
     assert_eq!(c.observe(b"$GPGGA,120000,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*00"), None);
@@ -635,14 +735,19 @@ fn log_clock() {
 
 #[test]
 fn config_from_json() {
-    let cfg: BridgeConfig = serde_json::from_str(r#"{"heading": {"gyro_error_rad": 0.01}, "depth": {"transducer_depth_m": 0.4}}"#).unwrap();
+    let cfg: BridgeConfig =
+        serde_json::from_str(r#"{"heading": {"gyro_error_rad": 0.01}, "depth": {"transducer_depth_m": 0.4}}"#).unwrap();
     assert_eq!(cfg.heading.gyro_error_rad, 0.01);
     assert_eq!(cfg.heading.rot_max_age_s, 1.0, "defaults fill the rest of a section");
     assert_eq!(cfg.depth.frame_id, "echo_sounder");
     cfg.validate().unwrap();
-    assert!(serde_json::from_str::<BridgeConfig>(r#"{"heading": {"gyro_eror_rad": 0.01}}"#).is_err(), "unknown keys are rejected");
+    assert!(
+        serde_json::from_str::<BridgeConfig>(r#"{"heading": {"gyro_eror_rad": 0.01}}"#).is_err(),
+        "unknown keys are rejected"
+    );
     assert!(serde_json::from_str::<BridgeConfig>(r#"{"headings": {}}"#).is_err());
-    let cfg: BridgeConfig = serde_json::from_str(r#"{"framing": {"checksum": "optional", "max_line_length": 60}}"#).unwrap();
+    let cfg: BridgeConfig =
+        serde_json::from_str(r#"{"framing": {"checksum": "optional", "max_line_length": 60}}"#).unwrap();
     assert_eq!(cfg.validate().unwrap_err().field, "framing.max_line_length");
     assert!(SensorBridge::new(cfg).is_err());
 }

@@ -151,12 +151,20 @@ fn now() -> Time {
 fn bind_udp(addr: SocketAddr, iface: Option<Ipv4Addr>) -> Result<UdpSocket, String> {
     use socket2::{Domain, Protocol, Socket, Type};
     let err = |what: &str, e: std::io::Error| format!("udp://{addr}: {what}: {e}");
-    let socket = Socket::new(Domain::for_address(addr), Type::DGRAM, Some(Protocol::UDP)).map_err(|e| err("socket", e))?;
+    let socket =
+        Socket::new(Domain::for_address(addr), Type::DGRAM, Some(Protocol::UDP)).map_err(|e| err("socket", e))?;
     // Several listeners on one 61162-450 group (e.g. the bridge and a recorder) must coexist.
     socket.set_reuse_address(true).map_err(|e| err("SO_REUSEADDR", e))?;
     let multicast = addr.ip().is_multicast();
     let bind_to = if multicast {
-        SocketAddr::new(if addr.is_ipv4() { IpAddr::V4(Ipv4Addr::UNSPECIFIED) } else { IpAddr::V6(std::net::Ipv6Addr::UNSPECIFIED) }, addr.port())
+        SocketAddr::new(
+            if addr.is_ipv4() {
+                IpAddr::V4(Ipv4Addr::UNSPECIFIED)
+            } else {
+                IpAddr::V6(std::net::Ipv6Addr::UNSPECIFIED)
+            },
+            addr.port(),
+        )
     } else {
         addr
     };
@@ -216,7 +224,11 @@ fn pump(source: usize, mut reader: impl Read, tx: &Sender, stop: &AtomicBool) ->
                     return Ok(());
                 }
             }
-            Err(e) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut | std::io::ErrorKind::Interrupted) => {}
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut | std::io::ErrorKind::Interrupted
+                ) => {}
             Err(e) => return Err(e),
         }
     }
@@ -312,19 +324,19 @@ fn file_loop(
                     break;
                 }
             }
-            if pace == Pace::Log {
-                if let Some(t) = log_time(&line) {
-                    match anchor {
-                        None => anchor = Some((t, Instant::now())),
-                        Some((t0, wall0)) => {
-                            let due = t - t0;
-                            // A jump back in log time (a new recording appended) re-anchors.
-                            if !(0.0..=3600.0).contains(&due) {
-                                anchor = Some((t, Instant::now()));
-                            } else {
-                                let wait = (wall0 + Duration::from_secs_f64(due)).saturating_duration_since(Instant::now());
-                                sleep_unless_stopped(wait, &stop);
-                            }
+            if pace == Pace::Log
+                && let Some(t) = log_time(&line)
+            {
+                match anchor {
+                    None => anchor = Some((t, Instant::now())),
+                    Some((t0, wall0)) => {
+                        let due = t - t0;
+                        // A jump back in log time (a new recording appended) re-anchors.
+                        if !(0.0..=3600.0).contains(&due) {
+                            anchor = Some((t, Instant::now()));
+                        } else {
+                            let wait = (wall0 + Duration::from_secs_f64(due)).saturating_duration_since(Instant::now());
+                            sleep_unless_stopped(wait, &stop);
                         }
                     }
                 }
@@ -354,7 +366,10 @@ mod tests {
             InputSpec::parse("udp://239.192.0.1:60001?iface=127.0.0.1").unwrap(),
             InputSpec::Udp { addr: "239.192.0.1:60001".parse().unwrap(), iface: Some(Ipv4Addr::LOCALHOST) }
         );
-        assert_eq!(InputSpec::parse("tcp://gnss.local:2000").unwrap(), InputSpec::Tcp { host: "gnss.local".into(), port: 2000 });
+        assert_eq!(
+            InputSpec::parse("tcp://gnss.local:2000").unwrap(),
+            InputSpec::Tcp { host: "gnss.local".into(), port: 2000 }
+        );
         assert_eq!(
             InputSpec::parse("serial:/dev/ttyUSB0?baud=38400").unwrap(),
             InputSpec::Serial { path: "/dev/ttyUSB0".into(), baud: 38400 }

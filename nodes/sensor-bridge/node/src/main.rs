@@ -36,12 +36,7 @@ struct Args {
 
 fn main() {
     let args = Args::parse();
-    usv_node::logging::init(NODE_NAME);
-    if let Err(e) = run(args) {
-        tracing::error!("{e}");
-        eprintln!("sensor-bridge: {e}");
-        std::process::exit(1);
-    }
+    usv_node::main_of(NODE_NAME, || run(args));
 }
 
 struct Publishers {
@@ -110,8 +105,8 @@ impl Publishers {
     }
 }
 
-fn interface() -> String {
-    let publishes = [
+fn published_topics() -> Vec<usv_msgs::topics::TopicInfo> {
+    vec![
         topics::SENSORS_NMEA.info(),
         topics::SENSORS_GNSS_FIX.info(),
         topics::SENSORS_GNSS_VELOCITY.info(),
@@ -124,20 +119,15 @@ fn interface() -> String {
         topics::SENSORS_AIS.info(),
         topics::SENSORS_HEALTH.info(),
         topics::DIAGNOSTICS.info(),
-    ];
-    usv_node::cli::interface_text(NODE_NAME, &[], &publishes)
+    ]
 }
 
 fn run(args: Args) -> Result<(), usv_node::StartError> {
-    if args.common.print_defaults {
-        print!("{}", usv_node::params::defaults_yaml::<BridgeParams>(NODE_NAME));
+    if usv_node::answer_info_flags::<BridgeParams>(&args.common, NODE_NAME, &[], &published_topics()) {
         return Ok(());
     }
-    if args.common.interface {
-        print!("{}", interface());
-        return Ok(());
-    }
-    let mut params: BridgeParams = usv_node::params::load(args.common.params_file.as_deref(), &args.common.namespace, NODE_NAME)?;
+    let mut params: BridgeParams =
+        usv_node::params::load(args.common.params_file.as_deref(), &args.common.namespace, NODE_NAME)?;
     if !args.inputs.is_empty() {
         params.inputs = args.inputs.clone();
     }
@@ -150,7 +140,8 @@ fn run(args: Args) -> Result<(), usv_node::StartError> {
     if specs.is_empty() {
         return Err(usv_node::StartError::Other("no inputs: give --input URI or the `inputs` parameter".into()));
     }
-    let mut engine = SensorBridge::new(params.engine.clone()).map_err(|e| usv_node::StartError::Other(e.to_string()))?;
+    let mut engine =
+        SensorBridge::new(params.engine.clone()).map_err(|e| usv_node::StartError::Other(e.to_string()))?;
     let sources: Vec<SourceId> = params.inputs.iter().map(|u| engine.add_source(u)).collect();
 
     let mut node = NodeHandle::new(NODE_NAME, &args.common)?;
@@ -267,7 +258,14 @@ fn diagnostic_status(
         ];
         values.extend(input.reasons.iter().map(|(r, n)| KeyValue::new(format!("rejected.{}", r.as_str()), n)));
         let (level, message) = if fresh.stale {
-            (DiagnosticStatus::ERROR, if input.lines == 0 { "no data yet".to_owned() } else { format!("no good data for {:.0} s", fresh.age_s) })
+            (
+                DiagnosticStatus::ERROR,
+                if input.lines == 0 {
+                    "no data yet".to_owned()
+                } else {
+                    format!("no good data for {:.0} s", fresh.age_s)
+                },
+            )
         } else if input.rejected > 0 && input.rejected * 10 > input.lines {
             (DiagnosticStatus::WARN, format!("{} of {} lines rejected", input.rejected, input.lines))
         } else {
@@ -275,11 +273,21 @@ fn diagnostic_status(
         };
         status.push(diagnostics.status(level, &format!("input {}", input.name), message, values));
     }
-    let stale: Vec<&str> = health.streams.iter().filter(|s| s.stale && s.received_count > 0).map(|s| s.name.as_str()).collect();
+    let stale: Vec<&str> =
+        health.streams.iter().filter(|s| s.stale && s.received_count > 0).map(|s| s.name.as_str()).collect();
     let values = health
         .streams
         .iter()
-        .map(|s| KeyValue::new(s.name.clone(), if s.received_count == 0 { "never".to_owned() } else { format!("{} msgs, {:.1} s ago", s.received_count, s.age_s) }))
+        .map(|s| {
+            KeyValue::new(
+                s.name.clone(),
+                if s.received_count == 0 {
+                    "never".to_owned()
+                } else {
+                    format!("{} msgs, {:.1} s ago", s.received_count, s.age_s)
+                },
+            )
+        })
         .chain([KeyValue::new("publish_failures", publishers.failures())])
         .collect();
     let (level, message) = if stale.is_empty() {

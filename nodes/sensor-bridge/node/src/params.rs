@@ -22,7 +22,12 @@ pub struct BridgeParams {
 
 impl Default for BridgeParams {
     fn default() -> Self {
-        BridgeParams { inputs: vec!["udp://0.0.0.0:10110".into()], health_period_s: 1.0, diagnostics_period_s: 1.0, engine: BridgeConfig::default() }
+        BridgeParams {
+            inputs: vec!["udp://0.0.0.0:10110".into()],
+            health_period_s: 1.0,
+            diagnostics_period_s: 1.0,
+            engine: BridgeConfig::default(),
+        }
     }
 }
 
@@ -36,10 +41,12 @@ impl<'de> Deserialize<'de> for BridgeParams {
             p.inputs = serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("inputs: {e}")))?;
         }
         if let Some(v) = map.remove("health_period_s") {
-            p.health_period_s = serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("health_period_s: {e}")))?;
+            p.health_period_s =
+                serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("health_period_s: {e}")))?;
         }
         if let Some(v) = map.remove("diagnostics_period_s") {
-            p.diagnostics_period_s = serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("diagnostics_period_s: {e}")))?;
+            p.diagnostics_period_s =
+                serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("diagnostics_period_s: {e}")))?;
         }
         // What is left must be the engine's; its own serde rejects unknown keys.
         p.engine = serde_yaml::from_value(Value::Mapping(map)).map_err(|e| D::Error::custom(e.to_string()))?;
@@ -99,11 +106,13 @@ mod tests {
 
     #[test]
     fn unknown_keys_and_bad_inputs_are_refused() {
-        let err = load("sensor_bridge:\n  ros__parameters:\n    headin: {gyro_error_rad: 0.01}\n").unwrap_err().to_string();
+        let err =
+            load("sensor_bridge:\n  ros__parameters:\n    headin: {gyro_error_rad: 0.01}\n").unwrap_err().to_string();
         assert!(err.contains("headin"), "{err}");
         let err = load("sensor_bridge:\n  ros__parameters:\n    inputs: ['ftp://x']\n").unwrap_err().to_string();
         assert!(err.contains("inputs[0]"), "{err}");
-        let err = load("sensor_bridge:\n  ros__parameters:\n    heading: {gyro_error_rad: 3.0}\n").unwrap_err().to_string();
+        let err =
+            load("sensor_bridge:\n  ros__parameters:\n    heading: {gyro_error_rad: 3.0}\n").unwrap_err().to_string();
         assert!(err.contains("heading.gyro_error_rad"), "{err}");
     }
 

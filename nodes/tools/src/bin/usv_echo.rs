@@ -60,53 +60,64 @@ fn main() {
         }
     };
     let ex = smol::Executor::new();
-    ex.spawn(spinner).detach();
+    let spin_task = ex.spawn(spinner);
     let until = args.duration.map(|s| Instant::now() + Duration::from_secs_f64(s.max(0.0)));
-    println!("{:<10} {:<16} {:<17} {:>7} {:>7} {:>6} {:>7}", "UTC", "CG latitude", "CG longitude", "HDG °", "COG °", "SOG kn", "drift °");
-    smol::block_on(ex.run(async {
-        let mut stream = sub.stream();
-        let mut n = 0usize;
-        let stop = usv_node::shutdown::signal();
-        futures::pin_mut!(stop);
-        loop {
-            let timer = smol::Timer::after(Duration::from_millis(200));
-            let next = futures::future::select(stream.next(), futures::future::select(timer, &mut stop)).await;
-            match next {
-                futures::future::Either::Left((Some(cg), _)) => {
-                    n += 1;
-                    if n % args.every.max(1) != 0 {
-                        continue;
+    println!(
+        "{:<10} {:<16} {:<17} {:>7} {:>7} {:>6} {:>7}",
+        "UTC", "CG latitude", "CG longitude", "HDG °", "COG °", "SOG kn", "drift °"
+    );
+    smol::block_on(ex.run(async move {
+        {
+            let mut stream = sub.stream();
+            let mut n = 0usize;
+            let stop = usv_node::shutdown::signal();
+            futures::pin_mut!(stop);
+            loop {
+                let timer = smol::Timer::after(Duration::from_millis(200));
+                let next = futures::future::select(stream.next(), futures::future::select(timer, &mut stop)).await;
+                match next {
+                    futures::future::Either::Left((Some(cg), _)) => {
+                        n += 1;
+                        if !n.is_multiple_of(args.every.max(1)) {
+                            continue;
+                        }
+                        let secs = cg.header.stamp.sec.rem_euclid(86_400);
+                        // Below a tenth of a knot the course over ground, and with it the
+                        // drift angle, is noise: a watch officer must not read a course there.
+                        let (cog, sog, drift) = if cg.velocity_valid && cg.speed_over_ground_mps >= 0.1 * KNOT_MPS {
+                            (
+                                format!("{:7.1}", cg.course_over_ground_rad.to_degrees()),
+                                format!("{:6.2}", cg.speed_over_ground_mps / KNOT_MPS),
+                                format!("{:+7.1}", cg.drift_angle_rad.to_degrees()),
+                            )
+                        } else if cg.velocity_valid {
+                            ("      –".into(), format!("{:6.2}", cg.speed_over_ground_mps / KNOT_MPS), "      –".into())
+                        } else {
+                            ("      –".into(), "     –".into(), "      –".into())
+                        };
+                        println!(
+                            "{:02}:{:02}:{:02}Z  {:<16} {:<17} {:7.1} {} {} {}",
+                            secs / 3600,
+                            secs / 60 % 60,
+                            secs % 60,
+                            dm(cg.latitude_rad, 'N', 'S', 2),
+                            dm(cg.longitude_rad, 'E', 'W', 3),
+                            cg.heading_rad.to_degrees(),
+                            cog,
+                            sog,
+                            drift
+                        );
                     }
-                    let secs = cg.header.stamp.sec.rem_euclid(86_400);
-                    let (cog, sog, drift) = if cg.velocity_valid {
-                        (
-                            format!("{:7.1}", cg.course_over_ground_rad.to_degrees()),
-                            format!("{:6.2}", cg.speed_over_ground_mps / KNOT_MPS),
-                            format!("{:+7.1}", cg.drift_angle_rad.to_degrees()),
-                        )
-                    } else {
-                        ("      –".into(), "     –".into(), "      –".into())
-                    };
-                    println!(
-                        "{:02}:{:02}:{:02}Z  {:<16} {:<17} {:7.1} {} {} {}",
-                        secs / 3600,
-                        secs / 60 % 60,
-                        secs % 60,
-                        dm(cg.latitude_rad, 'N', 'S', 2),
-                        dm(cg.longitude_rad, 'E', 'W', 3),
-                        cg.heading_rad.to_degrees(),
-                        cog,
-                        sog,
-                        drift
-                    );
+                    futures::future::Either::Left((None, _)) => break,
+                    futures::future::Either::Right((futures::future::Either::Right(_), _)) => break,
+                    futures::future::Either::Right(_) => {}
                 }
-                futures::future::Either::Left((None, _)) => break,
-                futures::future::Either::Right((futures::future::Either::Right(_), _)) => break,
-                futures::future::Either::Right(_) => {}
-            }
-            if until.is_some_and(|u| Instant::now() >= u) {
-                break;
+                if until.is_some_and(|u| Instant::now() >= u) {
+                    break;
+                }
             }
         }
+        drop(sub);
+        usv_node::dds::leave(node, spin_task).await;
     }));
 }

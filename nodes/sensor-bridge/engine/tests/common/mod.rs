@@ -71,14 +71,24 @@ pub fn floats(o: &Output) -> Vec<f64> {
             v.extend(m.position_covariance);
             v
         }
-        Output::Velocity(m) => vec![m.course_over_ground_rad, m.speed_over_ground_mps, m.velocity_north_mps, m.velocity_east_mps],
+        Output::Velocity(m) => {
+            vec![m.course_over_ground_rad, m.speed_over_ground_mps, m.velocity_north_mps, m.velocity_east_mps]
+        }
         Output::Heading(m) => vec![m.heading_rad, m.raw_heading_rad, m.correction_rad, m.rate_of_turn_radps],
         Output::WaterSpeed(m) => vec![m.longitudinal_mps, m.transverse_mps, m.total_distance_m, m.trip_distance_m],
         Output::Wind(m) => vec![m.direction_rad, m.speed_mps],
         Output::Depth(m) => vec![m.below_transducer_m, m.below_surface_m, m.below_keel_m],
         Output::Rudder(m) => vec![m.starboard_rad, m.port_rad],
         Output::Current(m) => vec![m.set_rad, m.drift_mps],
-        Output::Ais(m) => vec![m.latitude_rad, m.longitude_rad, m.speed_over_ground_mps, m.course_over_ground_rad, m.heading_rad, m.rate_of_turn_radps, m.draught_m],
+        Output::Ais(m) => vec![
+            m.latitude_rad,
+            m.longitude_rad,
+            m.speed_over_ground_mps,
+            m.course_over_ground_rad,
+            m.heading_rad,
+            m.rate_of_turn_radps,
+            m.draught_m,
+        ],
         Output::Health(m) => m.inputs.iter().chain(m.streams.iter()).map(|s| s.age_s).collect(),
     }
 }
@@ -124,7 +134,14 @@ pub struct Agreement {
 use std::collections::BTreeMap;
 
 impl Agreement {
-    pub fn check(&mut self, ctx: &str, field: &str, ok: bool, ours: impl std::fmt::Debug, theirs: impl std::fmt::Debug) {
+    pub fn check(
+        &mut self,
+        ctx: &str,
+        field: &str,
+        ok: bool,
+        ours: impl std::fmt::Debug,
+        theirs: impl std::fmt::Debug,
+    ) {
         self.checks += 1;
         if ok {
             self.agreed += 1;
@@ -140,7 +157,13 @@ impl Agreement {
         if self.checks == 0 { 100.0 } else { 100.0 * self.agreed as f64 / self.checks as f64 }
     }
     pub fn report(&self, name: &str) {
-        println!("{name}: {}/{} field checks agree ({:.3} %), documented convention differences: {:?}", self.agreed, self.checks, self.rate(), self.convention);
+        println!(
+            "{name}: {}/{} field checks agree ({:.3} %), documented convention differences: {:?}",
+            self.agreed,
+            self.checks,
+            self.rate(),
+            self.convention
+        );
         for d in self.disagreements.iter().take(25) {
             println!("  DISAGREE {} {}: ours {} theirs {}", d.0, d.1, d.2, d.3);
         }
@@ -151,7 +174,14 @@ impl Agreement {
 /// `scaled`: gpsd "scaled":true / libais (degrees, knots) vs gpsd unscaled
 /// (1/10000 minute, 1/10 knot, 1/10 degree, raw ROT indicator).
 /// `tol_deg`: position tolerance (libais prints float32 values).
-pub fn compare_ais(a: &mut Agreement, ctx: &str, j: &serde_json::Value, t: &usv_msgs::usv::AisTarget, scaled: bool, tol_deg: f64) {
+pub fn compare_ais(
+    a: &mut Agreement,
+    ctx: &str,
+    j: &serde_json::Value,
+    t: &usv_msgs::usv::AisTarget,
+    scaled: bool,
+    tol_deg: f64,
+) {
     use sensor_bridge_engine::units::KNOT_MPS;
     let num = |k: &str| j.get(k).and_then(|v| v.as_f64().or_else(|| v.as_str().and_then(|s| s.parse().ok())));
     let text = |k: &str| j.get(k).and_then(|v| v.as_str()).map(str::to_owned);
@@ -164,7 +194,9 @@ pub fn compare_ais(a: &mut Agreement, ctx: &str, j: &serde_json::Value, t: &usv_
         if na {
             a.check(ctx, "position_valid", !t.position_valid, t.position_valid, "n/a");
         } else {
-            let ok = t.position_valid && (t.latitude_rad.to_degrees() - lat).abs() <= tol_deg && (t.longitude_rad.to_degrees() - lon).abs() <= tol_deg;
+            let ok = t.position_valid
+                && (t.latitude_rad.to_degrees() - lat).abs() <= tol_deg
+                && (t.longitude_rad.to_degrees() - lon).abs() <= tol_deg;
             a.check(ctx, "position", ok, (t.latitude_rad.to_degrees(), t.longitude_rad.to_degrees()), (lat, lon));
         }
     }
@@ -190,7 +222,13 @@ pub fn compare_ais(a: &mut Agreement, ctx: &str, j: &serde_json::Value, t: &usv_
         if h >= 360.0 {
             a.check(ctx, "heading_valid", !t.heading_valid, t.heading_valid, "n/a");
         } else {
-            a.check(ctx, "heading", t.heading_valid && (t.heading_rad.to_degrees() - h).abs() < 1e-9, t.heading_rad.to_degrees(), h);
+            a.check(
+                ctx,
+                "heading",
+                t.heading_valid && (t.heading_rad.to_degrees() - h).abs() < 1e-9,
+                t.heading_rad.to_degrees(),
+                h,
+            );
         }
     }
     match j.get("turn") {
@@ -217,13 +255,16 @@ pub fn compare_ais(a: &mut Agreement, ctx: &str, j: &serde_json::Value, t: &usv_
                 a.check(ctx, "turn_valid", !t.rate_of_turn_valid, t.rate_of_turn_valid, s);
             }
         }
-        Some(serde_json::Value::Null) => a.check(ctx, "turn_valid", !t.rate_of_turn_valid, t.rate_of_turn_valid, "null"),
+        Some(serde_json::Value::Null) => {
+            a.check(ctx, "turn_valid", !t.rate_of_turn_valid, t.rate_of_turn_valid, "null")
+        }
         _ => {}
     }
     if matches!(mtype, 1..=3)
-        && let Some(s) = num("status") {
-            a.check(ctx, "status", f64::from(t.navigation_status) == s, t.navigation_status, s);
-        }
+        && let Some(s) = num("status")
+    {
+        a.check(ctx, "status", f64::from(t.navigation_status) == s, t.navigation_status, s);
+    }
     if let Some(acc) = j.get("accuracy").and_then(|v| v.as_bool()) {
         a.check(ctx, "accuracy", acc == t.position_accuracy_high, t.position_accuracy_high, acc);
     }
@@ -236,7 +277,14 @@ pub fn compare_ais(a: &mut Agreement, ctx: &str, j: &serde_json::Value, t: &usv_
     if let Some(n) = text("destination") {
         a.check(ctx, "destination", n.trim_end() == t.destination, &t.destination, n);
     }
-    for (k, ours) in [("shiptype", f64::from(t.ship_type)), ("to_bow", f64::from(t.to_bow_m)), ("to_stern", f64::from(t.to_stern_m)), ("to_port", f64::from(t.to_port_m)), ("to_starboard", f64::from(t.to_starboard_m)), ("imo", f64::from(t.imo_number))] {
+    for (k, ours) in [
+        ("shiptype", f64::from(t.ship_type)),
+        ("to_bow", f64::from(t.to_bow_m)),
+        ("to_stern", f64::from(t.to_stern_m)),
+        ("to_port", f64::from(t.to_port_m)),
+        ("to_starboard", f64::from(t.to_starboard_m)),
+        ("imo", f64::from(t.imo_number)),
+    ] {
         if let Some(v) = num(k) {
             a.check(ctx, k, (v - ours).abs() < 1e-9, ours, v);
         }
