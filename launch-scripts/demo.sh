@@ -41,7 +41,9 @@ run() {
   echo "== CG of the ship (nav/cg), from $recording; logs in $log_dir"
   echo_args=()
   [ -n "$duration" ] && echo_args+=(--duration "$duration")
-  ROS_DOMAIN_ID=42 "$repo/target/release/usv-echo" "${echo_args[@]}" || true
+  # The monitor is a display: its own DDS chatter (and RustDDS's shutdown noise)
+  # would only push the track off the screen; the nodes keep theirs in the logs.
+  ROS_DOMAIN_ID=42 RUST_LOG=warn,rustdds=off "$repo/target/release/usv-echo" "${echo_args[@]}" || true
   kill -TERM $vessel 2>/dev/null || true
   wait $vessel 2>/dev/null || true
 }
