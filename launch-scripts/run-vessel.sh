@@ -75,18 +75,13 @@ supervise() {
     fi
     if [ $(( $(date +%s) - started )) -ge 60 ]; then backoff=1; fi
     say "$node exited with status $rc; restarting in ${backoff}s (log: $log_dir/$node.log)"
-    sleep $backoff & wait $!
+    # The back-off sleep is the child now, so a TERM during it ends it too.
+    sleep $backoff & child=$!
+    wait $child
     backoff=$(( backoff * 2 > 30 ? 30 : backoff * 2 ))
   done
   say "stopped $node"
 }
-
-pids=()
-for node in $nodes; do
-  supervise "$node" &
-  pids+=($!)
-done
-say "vessel graph up: nodes [$nodes], namespace $namespace, domain $domain, logs in $log_dir"
 
 stop_all() {
   say "stopping the vessel graph"
@@ -102,5 +97,14 @@ stop_all() {
   say "vessel graph stopped"
   exit 0
 }
+# Installed before any supervisor exists: a TERM during start-up must not
+# leave supervisors behind that restart nodes forever.
+pids=()
 trap stop_all TERM INT
+for node in $nodes; do
+  supervise "$node" &
+  pids+=($!)
+done
+say "vessel graph up: nodes [$nodes], namespace $namespace, domain $domain, logs in $log_dir"
+
 wait

@@ -428,3 +428,44 @@ pub fn send_signal(pid: i64, sig: i32) -> bool {
         .map(|s| s.success())
         .unwrap_or(false)
 }
+
+/// `text` without ANSI escape sequences (the nodes' `tracing` output colours
+/// its fields unless `NO_COLOR` is set).
+pub fn strip_ansi(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '\u{1b}' && chars.peek() == Some(&'[') {
+            chars.next();
+            for c in chars.by_ref() {
+                if c.is_ascii_alphabetic() {
+                    break;
+                }
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+impl NodeProcess {
+    /// As [`NodeProcess::start`], with extra environment (see `start_in`) and
+    /// `NO_COLOR=1`, so that the log can be searched for field values.
+    pub fn start_env(bin: &str, args: &[&str], domain: u16, log_dir: &Path, env: &[(&str, &str)]) -> NodeProcess {
+        require_isolated_dds();
+        let mut all: Vec<(&str, &str)> = vec![("NO_COLOR", "1")];
+        all.extend_from_slice(env);
+        Self::start_in(None, bin, args, domain, log_dir, &all)
+    }
+
+    /// The log so far, without ANSI colours.
+    pub fn log_plain(&self) -> String {
+        strip_ansi(&self.log_text())
+    }
+
+    /// Waits until the log contains `needle` `times` times or more.
+    pub fn wait_for_log(&self, needle: &str, times: usize, timeout: Duration) -> bool {
+        wait_until(timeout, || self.log_plain().matches(needle).count() >= times)
+    }
+}

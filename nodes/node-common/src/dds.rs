@@ -114,7 +114,8 @@ impl NodeHandle {
     }
 }
 
-/// Leaves DDS in the order RustDDS needs for a quiet, clean exit: the node
+/// Leaves DDS in the order that keeps ros2-client from erroring on exit (RustDDS
+/// itself still logs a few harmless errors from its own drop order): the node
 /// (after its publishers and subscriptions, which the caller drops first)
 /// while the spinner task still runs, so the node can tell it to stop; then
 /// the spinner, whose readers go before the participant they belong to.

@@ -23,7 +23,7 @@ pub enum ParamsError {
     Yaml { file: PathBuf, source: serde_yaml::Error },
     #[error("{file}: {reason}")]
     Layout { file: PathBuf, reason: String },
-    #[error("{file}: parameter `{path}`: {reason}")]
+    #[error("{file}: {}{reason}", if path == "." { String::new() } else { format!("parameter `{path}`: ") })]
     Field { file: PathBuf, path: String, reason: String },
     #[error("{file}: invalid parameters:\n  {}", problems.join("\n  "))]
     Invalid { file: PathBuf, problems: Vec<String> },

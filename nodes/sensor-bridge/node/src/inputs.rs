@@ -237,6 +237,9 @@ fn pump(source: usize, mut reader: impl Read, tx: &Sender, stop: &AtomicBool) ->
 
 fn tcp_loop(source: usize, host: &str, port: u16, tx: Sender, stop: Arc<AtomicBool>) {
     let mut attempt = 0;
+    // Said once per outage, not once per process: an operator must see that
+    // a lost input is still being retried.
+    let mut warned = false;
     while !stop.load(Ordering::Relaxed) {
         let connected = (host, port)
             .to_socket_addrs()
@@ -245,6 +248,7 @@ fn tcp_loop(source: usize, host: &str, port: u16, tx: Sender, stop: Arc<AtomicBo
         match connected {
             Some(stream) => {
                 attempt = 0;
+                warned = false;
                 tracing::info!(source, host, port, "TCP input connected");
                 let _ = stream.set_read_timeout(Some(POLL));
                 if let Err(e) = pump(source, stream, &tx, &stop) {
@@ -254,8 +258,9 @@ fn tcp_loop(source: usize, host: &str, port: u16, tx: Sender, stop: Arc<AtomicBo
                 }
             }
             None => {
-                if attempt == 0 {
+                if !warned {
                     tracing::warn!(source, host, port, "cannot connect to TCP input; retrying with back-off");
+                    warned = true;
                 }
             }
         }
@@ -266,18 +271,21 @@ fn tcp_loop(source: usize, host: &str, port: u16, tx: Sender, stop: Arc<AtomicBo
 
 fn serial_loop(source: usize, path: &str, baud: u32, tx: Sender, stop: Arc<AtomicBool>) {
     let mut attempt = 0;
+    let mut warned = false;
     while !stop.load(Ordering::Relaxed) {
         match serialport::new(path, baud).timeout(POLL).open() {
             Ok(port) => {
                 attempt = 0;
+                warned = false;
                 tracing::info!(source, path, baud, "serial input open");
                 if let Err(e) = pump(source, port, &tx, &stop) {
                     tracing::warn!(source, path, error = %e, "serial input lost");
                 }
             }
             Err(e) => {
-                if attempt == 0 {
+                if !warned {
                     tracing::warn!(source, path, error = %e, "cannot open serial input; retrying with back-off");
+                    warned = true;
                 }
             }
         }

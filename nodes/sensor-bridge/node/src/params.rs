@@ -49,7 +49,22 @@ impl<'de> Deserialize<'de> for BridgeParams {
                 serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("diagnostics_period_s: {e}")))?;
         }
         // What is left must be the engine's; its own serde rejects unknown keys.
-        p.engine = serde_yaml::from_value(Value::Mapping(map)).map_err(|e| D::Error::custom(e.to_string()))?;
+        // The path is kept so the message names the section (`heading.gyro_eror`).
+        p.engine = serde_path_to_error::deserialize(Value::Mapping(map)).map_err(|e| {
+            let path = e.path().to_string();
+            let mut reason = e.inner().to_string();
+            if !path.contains('.') && reason.starts_with("unknown field") {
+                reason.push_str(&format!(
+                    ", or one of the node's own {}",
+                    NODE_KEYS.map(|k| format!("`{k}`")).join(", ")
+                ));
+            }
+            if path == "." {
+                D::Error::custom(reason)
+            } else {
+                D::Error::custom(format!("parameter `{path}`: {reason}"))
+            }
+        })?;
         Ok(p)
     }
 }
@@ -83,7 +98,6 @@ impl usv_node::NodeParams for BridgeParams {
         if let Err(e) = self.engine.validate() {
             problems.push(e.to_string());
         }
-        debug_assert!(NODE_KEYS.len() == 3);
         problems
     }
 }
