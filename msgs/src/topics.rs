@@ -110,6 +110,13 @@ pub const NAV_CG: Topic<CgState> =
     Topic::new("nav/cg", Qos::SENSOR_STREAM, "centre of gravity: position, heading, COG/SOG, drift angle, hull points");
 pub const NAV_CG_FIX: Topic<NavSatFix> =
     Topic::new("nav/cg/fix", Qos::SENSOR_STREAM, "centre of gravity as NavSatFix, for standard map tools");
+pub const PLAN_ROUTE: Topic<Route> =
+    Topic::new("plan/route", Qos::LATCHED_STATE, "route to plan, sent from shore (or loaded by the planner)");
+pub const PLAN_TRAJECTORY: Topic<Trajectory> = Topic::new(
+    "plan/trajectory",
+    Qos::LATCHED_STATE,
+    "the plan: trajectory matrices of the CG, turns, passage time; id and revision",
+);
 pub const DIAGNOSTICS: Topic<DiagnosticArray> =
     Topic::new("/diagnostics", Qos::DIAGNOSTICS, "health and counters of every node (absolute name, ROS convention)");
 
@@ -129,6 +136,8 @@ pub fn all() -> Vec<TopicInfo> {
         SENSORS_HEALTH.info(),
         NAV_CG.info(),
         NAV_CG_FIX.info(),
+        PLAN_ROUTE.info(),
+        PLAN_TRAJECTORY.info(),
         DIAGNOSTICS.info(),
     ]
 }

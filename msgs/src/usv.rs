@@ -237,6 +237,119 @@ pub struct CgState {
 }
 crate::ros_message!(CgState, "usv_msgs", "CgState", "../msg/CgState.msg", [Header, HullPoint]);
 
+/// `usv_msgs/msg/RouteWaypoint`: a waypoint with the leg arriving at it.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RouteWaypoint {
+    pub id: String,
+    pub name: String,
+    pub latitude_rad: f64,
+    pub longitude_rad: f64,
+    pub speed_mps: f64,
+    pub turn_radius_m: f64,
+    pub port_xtd_m: f64,
+    pub starboard_xtd_m: f64,
+    pub leg_geometry: u8,
+}
+crate::ros_message!(RouteWaypoint, "usv_msgs", "RouteWaypoint", "../msg/RouteWaypoint.msg", []);
+impl RouteWaypoint {
+    pub const GEOMETRY_LOXODROME: u8 = 0;
+    pub const GEOMETRY_ORTHODROME: u8 = 1;
+}
+
+/// `usv_msgs/msg/Route` (`plan/route`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Route {
+    pub header: Header,
+    pub route_name: String,
+    pub source: String,
+    pub waypoints: Vec<RouteWaypoint>,
+}
+crate::ros_message!(Route, "usv_msgs", "Route", "../msg/Route.msg", [Header, RouteWaypoint]);
+
+/// `usv_msgs/msg/TrajectoryPoint`: a row of a trajectory matrix.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TrajectoryPoint {
+    pub latitude_rad: f64,
+    pub longitude_rad: f64,
+    pub course_rad: f64,
+    pub speed_mps: f64,
+    pub time_s: f64,
+    pub rudder_rad: f64,
+    pub kind: u8,
+}
+crate::ros_message!(TrajectoryPoint, "usv_msgs", "TrajectoryPoint", "../msg/TrajectoryPoint.msg", []);
+impl TrajectoryPoint {
+    pub const KIND_LEG: u8 = 0;
+    pub const KIND_WHEEL_OVER: u8 = 1;
+    pub const KIND_ARC: u8 = 2;
+    pub const KIND_END_OF_TURN: u8 = 3;
+    pub const KIND_BRAKING_START: u8 = 4;
+    pub const KIND_STOP: u8 = 5;
+}
+
+/// `usv_msgs/msg/TrajectorySegment`: one trajectory matrix (leg or arc).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TrajectorySegment {
+    pub kind: u8,
+    pub waypoint_index: u32,
+    pub points: Vec<TrajectoryPoint>,
+}
+crate::ros_message!(
+    TrajectorySegment,
+    "usv_msgs",
+    "TrajectorySegment",
+    "../msg/TrajectorySegment.msg",
+    [TrajectoryPoint]
+);
+impl TrajectorySegment {
+    pub const KIND_LEG: u8 = 0;
+    pub const KIND_ARC: u8 = 1;
+}
+
+/// `usv_msgs/msg/TurnPlan`: the planned turn at one waypoint.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TurnPlan {
+    pub waypoint_index: u32,
+    pub turn_rad: f64,
+    pub rudder_rad: f64,
+    pub wheel_over_latitude_rad: f64,
+    pub wheel_over_longitude_rad: f64,
+    pub end_of_turn_latitude_rad: f64,
+    pub end_of_turn_longitude_rad: f64,
+    pub dt1_s: f64,
+    pub dt2_s: f64,
+    pub tau_s: f64,
+    pub dk1_rad: f64,
+    pub dk2_rad: f64,
+    pub advance_m: f64,
+    pub transfer_m: f64,
+    pub wheel_over_distance_m: f64,
+}
+crate::ros_message!(TurnPlan, "usv_msgs", "TurnPlan", "../msg/TurnPlan.msg", []);
+
+/// `usv_msgs/msg/Trajectory` (`plan/trajectory`): the plan.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Trajectory {
+    pub header: Header,
+    pub plan_id: String,
+    pub revision: u32,
+    pub start_time: Time,
+    pub route_name: String,
+    pub waypoints: Vec<RouteWaypoint>,
+    pub segments: Vec<TrajectorySegment>,
+    pub turns: Vec<TurnPlan>,
+    pub draught_m: f64,
+    pub passage_time_s: f64,
+    pub cost_m: f64,
+}
+crate::ros_message!(
+    Trajectory,
+    "usv_msgs",
+    "Trajectory",
+    "../msg/Trajectory.msg",
+    [Header, Time, RouteWaypoint, TrajectorySegment, TurnPlan]
+);
+
 /// Every `usv_msgs` type, for tests that check the `.msg` files and the build list.
 pub fn all_types() -> Vec<crate::TypeInfo> {
     use crate::RosMessage;
@@ -248,9 +361,15 @@ pub fn all_types() -> Vec<crate::TypeInfo> {
         Heading::type_info(),
         HullPoint::type_info(),
         NmeaSentence::type_info(),
+        Route::type_info(),
+        RouteWaypoint::type_info(),
         Rudder::type_info(),
         SensorHealth::type_info(),
         SensorStream::type_info(),
+        Trajectory::type_info(),
+        TrajectoryPoint::type_info(),
+        TrajectorySegment::type_info(),
+        TurnPlan::type_info(),
         WaterCurrent::type_info(),
         WaterSpeed::type_info(),
         Wind::type_info(),

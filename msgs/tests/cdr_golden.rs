@@ -389,6 +389,100 @@ fn samples() -> Cases {
     );
     c.add("default", CgState::default());
 
+    // --- plan -------------------------------------------------------------------
+    let wp0 = RouteWaypoint {
+        id: "WP0".into(),
+        name: "Chornomorsk approach".into(),
+        latitude_rad: 0.808_131,
+        longitude_rad: 0.535_655,
+        speed_mps: 0.0,
+        turn_radius_m: 0.0,
+        port_xtd_m: 0.0,
+        starboard_xtd_m: 0.0,
+        leg_geometry: RouteWaypoint::GEOMETRY_LOXODROME,
+    };
+    let wp1 = RouteWaypoint {
+        id: "1".into(),
+        name: String::new(),
+        latitude_rad: 0.808_239,
+        longitude_rad: 0.535_181,
+        speed_mps: 4.63,
+        turn_radius_m: 370.4,
+        port_xtd_m: 18.5,
+        starboard_xtd_m: 37.0,
+        leg_geometry: RouteWaypoint::GEOMETRY_ORTHODROME,
+    };
+    c.add("first", wp0.clone());
+    c.add("with leg", wp1.clone());
+    c.add("default", RouteWaypoint::default());
+    c.add(
+        "two waypoints",
+        Route {
+            header: header(20, 30, ""),
+            route_name: "Fishing Port 8".into(),
+            source: "shore post Odesa-1".into(),
+            waypoints: vec![wp0.clone(), wp1.clone()],
+        },
+    );
+    c.add("default", Route::default());
+    let leg_point = TrajectoryPoint {
+        latitude_rad: 0.808_2,
+        longitude_rad: 0.535_4,
+        course_rad: 5.029,
+        speed_mps: 4.63,
+        time_s: 128.5,
+        rudder_rad: 0.0,
+        kind: TrajectoryPoint::KIND_LEG,
+    };
+    let wheel_over =
+        TrajectoryPoint { rudder_rad: -0.1745, kind: TrajectoryPoint::KIND_WHEEL_OVER, ..leg_point.clone() };
+    c.add("leg", leg_point.clone());
+    c.add("wheel-over to port", wheel_over.clone());
+    c.add("default", TrajectoryPoint::default());
+    let leg =
+        TrajectorySegment { kind: TrajectorySegment::KIND_LEG, waypoint_index: 1, points: vec![leg_point, wheel_over] };
+    c.add("leg", leg.clone());
+    c.add(
+        "empty arc",
+        TrajectorySegment { kind: TrajectorySegment::KIND_ARC, waypoint_index: u32::MAX, points: vec![] },
+    );
+    let turn = TurnPlan {
+        waypoint_index: 1,
+        turn_rad: -0.998,
+        rudder_rad: -0.1745,
+        wheel_over_latitude_rad: 0.808_2,
+        wheel_over_longitude_rad: 0.535_3,
+        end_of_turn_latitude_rad: 0.808_3,
+        end_of_turn_longitude_rad: 0.535_1,
+        dt1_s: 37.0,
+        dt2_s: 8.0,
+        tau_s: 45.0,
+        dk1_rad: 0.419,
+        dk2_rad: 0.07,
+        advance_m: 512.5,
+        transfer_m: 201.25,
+        wheel_over_distance_m: 350.0,
+    };
+    c.add("to port", turn.clone());
+    c.add("default", TurnPlan::default());
+    c.add(
+        "one leg, one turn",
+        Trajectory {
+            header: header(21, 31, ""),
+            plan_id: "chornomorsk-fp8".into(),
+            revision: 3,
+            start_time: t(1_765_432_100, 0),
+            route_name: "Fishing Port 8".into(),
+            waypoints: vec![wp0, wp1],
+            segments: vec![leg],
+            turns: vec![turn],
+            draught_m: 11.5,
+            passage_time_s: 1234.5,
+            cost_m: 3456.25,
+        },
+    );
+    c.add("default", Trajectory::default());
+
     c
 }
 

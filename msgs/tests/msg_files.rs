@@ -693,6 +693,9 @@ fn rust_constants() -> Vec<RustConst> {
             COVARIANCE_TYPE_UNKNOWN, COVARIANCE_TYPE_APPROXIMATED, COVARIANCE_TYPE_DIAGONAL_KNOWN, COVARIANCE_TYPE_KNOWN,
         ],
         DiagnosticStatus => [OK, WARN, ERROR, STALE],
+        RouteWaypoint => [GEOMETRY_LOXODROME, GEOMETRY_ORTHODROME],
+        TrajectoryPoint => [KIND_LEG, KIND_WHEEL_OVER, KIND_ARC, KIND_END_OF_TURN, KIND_BRAKING_START, KIND_STOP],
+        TrajectorySegment => [KIND_LEG, KIND_ARC],
     ]
 }
 

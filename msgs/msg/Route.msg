@@ -1,0 +1,14 @@
+# A route to plan: the waypoint table sent from shore (plan/route) or loaded
+# by the planner from a file. Published reliable, transient local.
+
+# stamp: when the route was sent. frame_id: empty.
+std_msgs/Header header
+
+# Route name (RTZ routeName, or the file name of a CSV table).
+string route_name
+
+# Where the route came from: a file path, or the shore post that sent it.
+string source
+
+# At least two waypoints, in sailing order.
+RouteWaypoint[] waypoints
