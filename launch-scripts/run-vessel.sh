@@ -21,7 +21,7 @@ namespace=/usv
 domain=${ROS_DOMAIN_ID:-0}
 log_dir="$repo/logs/vessel"
 bin_dir="$repo/target/release"
-nodes="sensor_bridge cg_reducer"
+nodes="sensor_bridge cg_reducer planner"
 dds_interfaces=${USV_DDS_INTERFACES:-}
 bridge_extra=()
 
@@ -64,6 +64,8 @@ supervise() {
     started=$(date +%s)
     "$bin" "${args[@]}" >>"$log_dir/$node.log" 2>&1 &
     child=$!
+    # A TERM between the fork and the line above found no child to pass on to.
+    [ $stopping -eq 1 ] && kill -TERM $child 2>/dev/null
     say "started $node (pid $child)"
     wait $child; rc=$?
     if [ $stopping -eq 1 ]; then
@@ -85,25 +87,28 @@ supervise() {
 
 stop_all() {
   say "stopping the vessel graph"
-  kill -TERM "${pids[@]}" 2>/dev/null
+  # Every supervisor forked so far, including one whose pid the loop below
+  # had not yet recorded when the signal came.
+  local sups
+  sups=$(jobs -p)
+  [ -n "$sups" ] && kill -TERM $sups 2>/dev/null
   local deadline=$(( $(date +%s) + 6 ))
   while [ $(date +%s) -lt $deadline ]; do
     alive=0
-    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    for p in $sups; do kill -0 "$p" 2>/dev/null && alive=1; done
     [ $alive -eq 0 ] && break
     sleep 0.2
   done
+  [ -n "$sups" ] && kill -KILL $sups 2>/dev/null
   wait 2>/dev/null
   say "vessel graph stopped"
   exit 0
 }
 # Installed before any supervisor exists: a TERM during start-up must not
 # leave supervisors behind that restart nodes forever.
-pids=()
 trap stop_all TERM INT
 for node in $nodes; do
   supervise "$node" &
-  pids+=($!)
 done
 say "vessel graph up: nodes [$nodes], namespace $namespace, domain $domain, logs in $log_dir"
 

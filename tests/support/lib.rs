@@ -469,3 +469,71 @@ impl NodeProcess {
         wait_until(timeout, || self.log_plain().matches(needle).count() >= times)
     }
 }
+
+/// Publishes on one topic from the test process, on a participant of its own
+/// (as a shore post or another node would), with the spinner running so the
+/// graph works.
+pub struct TestPublisher<M: usv_msgs::RosMessage> {
+    publisher: Option<usv_node::TopicPublisher<M>>,
+    node: Option<usv_node::NodeHandle>,
+    stop: Arc<std::sync::atomic::AtomicBool>,
+    spinner: Option<std::thread::JoinHandle<()>>,
+}
+
+impl<M: usv_msgs::RosMessage> TestPublisher<M> {
+    pub fn start(topic: usv_msgs::topics::Topic<M>, domain: u16, namespace: &str) -> TestPublisher<M> {
+        require_isolated_dds();
+        let args = usv_node::CommonArgs {
+            params_file: None,
+            namespace: namespace.to_owned(),
+            dds_interfaces: std::env::var("USV_DDS_INTERFACES")
+                .ok()
+                .map(|v| v.split(',').filter_map(|a| a.trim().parse().ok()).collect())
+                .unwrap_or_default(),
+            print_defaults: false,
+            interface: false,
+        };
+        let mut node =
+            usv_node::NodeHandle::with_domain(&format!("test_publisher_{}", std::process::id()), &args, domain)
+                .expect("publisher node");
+        let publisher = node.publisher(&topic).expect("publisher");
+        let spinner = node.spinner().expect("spinner");
+        let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let s = stop.clone();
+        let thread = std::thread::spawn(move || {
+            let ex = smol::Executor::new();
+            let _task = ex.spawn(spinner);
+            smol::block_on(ex.run(async {
+                while !s.load(Ordering::Relaxed) {
+                    smol::Timer::after(Duration::from_millis(50)).await;
+                }
+            }));
+        });
+        TestPublisher { publisher: Some(publisher), node: Some(node), stop, spinner: Some(thread) }
+    }
+
+    pub fn publish(&self, msg: M) {
+        if let Some(p) = &self.publisher {
+            p.publish(msg);
+        }
+    }
+
+    /// Matched subscriptions (needs a moment after start for discovery).
+    pub fn subscription_count(&self) -> usize {
+        match (&self.publisher, &self.node) {
+            (Some(p), Some(n)) => p.subscription_count(n),
+            _ => 0,
+        }
+    }
+}
+
+impl<M: usv_msgs::RosMessage> Drop for TestPublisher<M> {
+    fn drop(&mut self) {
+        self.publisher.take();
+        self.node.take();
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.spinner.take() {
+            let _ = t.join();
+        }
+    }
+}

@@ -52,6 +52,13 @@ fn main() {
             std::process::exit(1);
         }
     };
+    let plans = match node.subscription(&topics::PLAN_TRAJECTORY) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("usv-echo: {e}");
+            std::process::exit(1);
+        }
+    };
     let spinner = match node.spinner() {
         Ok(s) => s,
         Err(e) => {
@@ -69,12 +76,29 @@ fn main() {
     smol::block_on(ex.run(async move {
         {
             let mut stream = sub.stream();
+        let mut plan_stream = plans.stream();
             let mut n = 0usize;
             let stop = usv_node::shutdown::signal();
             futures::pin_mut!(stop);
             loop {
                 let timer = smol::Timer::after(Duration::from_millis(200));
-                let next = futures::future::select(stream.next(), futures::future::select(timer, &mut stop)).await;
+                // A new plan is announced between the CG lines.
+            if let futures::future::Either::Left((Some(plan), _)) =
+                futures::future::select(plan_stream.next(), smol::Timer::after(Duration::ZERO)).await
+            {
+                let points: usize = plan.segments.iter().map(|s| s.points.len()).sum();
+                println!(
+                    "-- plan {} revision {}: route {}, {} waypoints, {} turns, {} trajectory points, passage {:.0} min",
+                    plan.plan_id,
+                    plan.revision,
+                    plan.route_name,
+                    plan.waypoints.len(),
+                    plan.turns.len(),
+                    points,
+                    plan.passage_time_s / 60.0
+                );
+            }
+            let next = futures::future::select(stream.next(), futures::future::select(timer, &mut stop)).await;
                 match next {
                     futures::future::Either::Left((Some(cg), _)) => {
                         n += 1;
@@ -117,6 +141,7 @@ fn main() {
                 }
             }
         }
+        drop(plans);
         drop(sub);
         usv_node::dds::leave(node, spin_task).await;
     }));

@@ -1,0 +1,10 @@
+# Planner of the demo vessel. Paths are relative to this file.
+# Print every parameter with: planner --print-defaults
+planner:
+  ros__parameters:
+    ship_file: ../../../nodes/planner/engine/ships/example_container_2100teu.yaml
+    route_file: routes/odesa-gulf.csv
+    draught_m: 10.0
+    leg_spacing_m: 37.04      # 0.2 cable
+    arc_step: auto            # 1, 5, 10 degrees, or auto from the turn angle
+    default_xtd_m: 20.0

@@ -1,0 +1,157 @@
+//! Parameters of the `planner` node: its own (ship file, route file, plan
+//! id, diagnostics period) beside the engine's `PlanSettings`
+//! (`leg_spacing_m`, `arc_step`, `draught_m`, `default_speed_mps`,
+//! `default_xtd_m`, `braking`), all in one `ros__parameters` map.
+
+use planner_engine::PlanSettings;
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde_yaml::{Mapping, Value};
+use usv_node::params::check;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerParams {
+    /// The ship file (YAML: particulars, turning and braking tables). Required.
+    /// A relative path is taken from the parameter file's directory.
+    pub ship_file: String,
+    /// A route (RTZ or CSV) to plan at start; empty: wait for `plan/route`.
+    pub route_file: String,
+    /// Identity of this node's plans in `Trajectory.plan_id`; empty: the route name.
+    pub plan_id: String,
+    /// Period of /diagnostics [s], [0.1, 60].
+    pub diagnostics_period_s: f64,
+    /// The engine's settings.
+    pub settings: PlanSettings,
+}
+
+impl Default for PlannerParams {
+    fn default() -> Self {
+        PlannerParams {
+            ship_file: String::new(),
+            route_file: String::new(),
+            plan_id: String::new(),
+            diagnostics_period_s: 1.0,
+            settings: PlanSettings::default(),
+        }
+    }
+}
+
+const NODE_KEYS: [&str; 4] = ["ship_file", "route_file", "plan_id", "diagnostics_period_s"];
+
+impl<'de> Deserialize<'de> for PlannerParams {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let mut map = Mapping::deserialize(d)?;
+        let mut p = PlannerParams::default();
+        let mut take = |key: &str| map.remove(key);
+        let field = |key: &str, e: serde_yaml::Error| D::Error::custom(format!("parameter `{key}`: {e}"));
+        if let Some(v) = take("ship_file") {
+            p.ship_file = serde_yaml::from_value(v).map_err(|e| field("ship_file", e))?;
+        }
+        if let Some(v) = take("route_file") {
+            p.route_file = serde_yaml::from_value(v).map_err(|e| field("route_file", e))?;
+        }
+        if let Some(v) = take("plan_id") {
+            p.plan_id = serde_yaml::from_value(v).map_err(|e| field("plan_id", e))?;
+        }
+        if let Some(v) = take("diagnostics_period_s") {
+            p.diagnostics_period_s = serde_yaml::from_value(v).map_err(|e| field("diagnostics_period_s", e))?;
+        }
+        p.settings = serde_path_to_error::deserialize(Value::Mapping(map)).map_err(|e| {
+            let path = e.path().to_string();
+            let mut reason = e.inner().to_string();
+            if !path.contains('.') && reason.starts_with("unknown field") {
+                reason.push_str(&format!(
+                    ", or one of the node's own {}",
+                    NODE_KEYS.map(|k| format!("`{k}`")).join(", ")
+                ));
+            }
+            D::Error::custom(format!("parameter `{path}`: {reason}"))
+        })?;
+        Ok(p)
+    }
+}
+
+impl Serialize for PlannerParams {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::Error as _;
+        let mut map = Mapping::new();
+        map.insert("ship_file".into(), self.ship_file.clone().into());
+        map.insert("route_file".into(), self.route_file.clone().into());
+        map.insert("plan_id".into(), self.plan_id.clone().into());
+        map.insert("diagnostics_period_s".into(), self.diagnostics_period_s.into());
+        if let Value::Mapping(settings) = serde_yaml::to_value(&self.settings).map_err(S::Error::custom)? {
+            for (k, v) in settings {
+                map.insert(k, v);
+            }
+        }
+        map.serialize(s)
+    }
+}
+
+impl usv_node::NodeParams for PlannerParams {
+    fn validate(&self) -> Vec<String> {
+        let mut problems = Vec::new();
+        check::in_range(&mut problems, "diagnostics_period_s", self.diagnostics_period_s, 0.1, 60.0, "s");
+        if self.ship_file.is_empty() {
+            problems.push("ship_file: required (the ship's particulars, turning and braking tables)".into());
+        }
+        problems
+    }
+}
+
+/// `path` as written in the parameter file: relative to that file's directory.
+pub fn resolve(path: &str, params_file: Option<&std::path::Path>) -> std::path::PathBuf {
+    let p = std::path::Path::new(path);
+    match params_file.and_then(|f| f.parent()) {
+        Some(dir) if p.is_relative() => dir.join(p),
+        _ => p.to_owned(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn load(text: &str) -> Result<PlannerParams, usv_node::params::ParamsError> {
+        usv_node::params::from_str(text, Path::new("planner.yaml"), "/usv", "planner")
+    }
+
+    #[test]
+    fn node_keys_and_engine_settings_share_one_map() {
+        let p =
+            load("planner:\n  ros__parameters:\n    ship_file: ships/a.yaml\n    arc_step: '5'\n    draught_m: 9.5\n")
+                .unwrap();
+        assert_eq!(p.ship_file, "ships/a.yaml");
+        assert_eq!(p.settings.draught_m, Some(9.5));
+        assert_eq!(p.settings.arc_step, planner_engine::plan::ArcStep::Deg5);
+    }
+
+    #[test]
+    fn unknown_keys_and_a_missing_ship_file_are_refused() {
+        let err =
+            load("planner:\n  ros__parameters:\n    ship_file: a.yaml\n    leg_spacing: 10\n").unwrap_err().to_string();
+        assert!(err.contains("leg_spacing") && err.contains("`route_file`"), "{err}");
+        let err = load("planner:\n  ros__parameters:\n    route_file: r.csv\n").unwrap_err().to_string();
+        assert!(err.contains("ship_file"), "{err}");
+    }
+
+    #[test]
+    fn printed_defaults_load_back_once_a_ship_is_named() {
+        let p = PlannerParams { ship_file: "ship.yaml".into(), ..PlannerParams::default() };
+        let text = serde_yaml::to_string(&p).unwrap();
+        let text =
+            format!("planner:\n  ros__parameters:\n{}", text.lines().map(|l| format!("    {l}\n")).collect::<String>());
+        assert_eq!(load(&text).unwrap(), p);
+    }
+
+    #[test]
+    fn relative_paths_are_taken_from_the_parameter_file() {
+        assert_eq!(
+            resolve("ships/a.yaml", Some(Path::new("/etc/usv/planner.yaml"))),
+            Path::new("/etc/usv/ships/a.yaml")
+        );
+        assert_eq!(resolve("/abs/a.yaml", Some(Path::new("/etc/usv/planner.yaml"))), Path::new("/abs/a.yaml"));
+        assert_eq!(resolve("a.yaml", None), Path::new("a.yaml"));
+    }
+}
