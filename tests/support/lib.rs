@@ -154,6 +154,21 @@ fn unsafe_kill(pid: u32, sig: i32) {
     let _ = Command::new("kill").arg(format!("-{sig}")).arg(pid.to_string()).status();
 }
 
+/// The command-line arguments of a test's own DDS participant: the vessel
+/// namespace and the interfaces the test run restricts DDS to.
+fn test_node_args(namespace: &str) -> usv_node::CommonArgs {
+    usv_node::CommonArgs {
+        params_file: None,
+        namespace: namespace.to_owned(),
+        dds_interfaces: std::env::var("USV_DDS_INTERFACES")
+            .ok()
+            .map(|v| v.split(',').filter_map(|a| a.trim().parse().ok()).collect())
+            .unwrap_or_default(),
+        print_defaults: false,
+        interface: false,
+    }
+}
+
 /// Collects messages of one topic on a background thread with its own DDS
 /// participant, as an independent subscriber would.
 pub struct Listener<M: usv_msgs::RosMessage> {
@@ -172,16 +187,7 @@ impl<M: usv_msgs::RosMessage> Listener<M> {
         let (ready_tx, ready_rx) = std::sync::mpsc::channel();
         let thread = std::thread::spawn(move || {
             let node = {
-                let args = usv_node::CommonArgs {
-                    params_file: None,
-                    namespace,
-                    dds_interfaces: std::env::var("USV_DDS_INTERFACES")
-                        .ok()
-                        .map(|v| v.split(',').filter_map(|a| a.trim().parse().ok()).collect())
-                        .unwrap_or_default(),
-                    print_defaults: false,
-                    interface: false,
-                };
+                let args = test_node_args(&namespace);
                 usv_node::NodeHandle::with_domain(&format!("test_listener_{}", std::process::id()), &args, domain)
             };
             let mut node = match node {
@@ -483,16 +489,7 @@ pub struct TestPublisher<M: usv_msgs::RosMessage> {
 impl<M: usv_msgs::RosMessage> TestPublisher<M> {
     pub fn start(topic: usv_msgs::topics::Topic<M>, domain: u16, namespace: &str) -> TestPublisher<M> {
         require_isolated_dds();
-        let args = usv_node::CommonArgs {
-            params_file: None,
-            namespace: namespace.to_owned(),
-            dds_interfaces: std::env::var("USV_DDS_INTERFACES")
-                .ok()
-                .map(|v| v.split(',').filter_map(|a| a.trim().parse().ok()).collect())
-                .unwrap_or_default(),
-            print_defaults: false,
-            interface: false,
-        };
+        let args = test_node_args(namespace);
         let mut node =
             usv_node::NodeHandle::with_domain(&format!("test_publisher_{}", std::process::id()), &args, domain)
                 .expect("publisher node");

@@ -111,6 +111,43 @@ pub fn defaults_yaml<P: NodeParams>(node_name: &str) -> String {
     serde_yaml::to_string(&Value::Mapping(top)).unwrap_or_default()
 }
 
+/// For nodes whose own parameters share one `ros__parameters` map with their
+/// engine's configuration: takes the node's `key` out of `map`.
+pub fn take_key<T: DeserializeOwned, E: serde::de::Error>(map: &mut Mapping, key: &str) -> Result<Option<T>, E> {
+    match map.remove(key) {
+        None => Ok(None),
+        Some(v) => serde_yaml::from_value(v).map(Some).map_err(|e| E::custom(format!("parameter `{key}`: {e}"))),
+    }
+}
+
+/// The engine's configuration from what is left of the map once the node took
+/// its keys. Unknown keys are refused by the engine's own serde, named with
+/// their section (`heading.gyro_eror_rad`); a misspelt top-level key also
+/// lists the node's own keys among those expected.
+pub fn engine_part<T: DeserializeOwned, E: serde::de::Error>(rest: Mapping, node_keys: &[&str]) -> Result<T, E> {
+    serde_path_to_error::deserialize(Value::Mapping(rest)).map_err(|e| {
+        let path = e.path().to_string();
+        let mut reason = e.inner().to_string();
+        if !path.contains('.') && reason.starts_with("unknown field") {
+            let keys: Vec<String> = node_keys.iter().map(|k| format!("`{k}`")).collect();
+            reason.push_str(&format!(", or one of the node's own {}", keys.join(", ")));
+        }
+        E::custom(format!("parameter `{path}`: {reason}"))
+    })
+}
+
+/// The node's keys followed by the engine's sections, as one map (for
+/// `--print-defaults`).
+pub fn merged_map<S: serde::Serializer>(mut node: Mapping, engine: &impl Serialize) -> Result<Mapping, S::Error> {
+    use serde::ser::Error as _;
+    if let Value::Mapping(engine) = serde_yaml::to_value(engine).map_err(S::Error::custom)? {
+        for (k, v) in engine {
+            node.insert(k, v);
+        }
+    }
+    Ok(node)
+}
+
 /// Helpers for `validate` implementations.
 pub mod check {
     pub fn finite(problems: &mut Vec<String>, name: &str, v: f64) {

@@ -4,10 +4,9 @@
 //! `default_xtd_m`, `braking`), all in one `ros__parameters` map.
 
 use planner_engine::PlanSettings;
-use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
-use serde_yaml::{Mapping, Value};
-use usv_node::params::check;
+use serde_yaml::Mapping;
+use usv_node::params::{check, engine_part, merged_map, take_key};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlannerParams {
@@ -42,49 +41,31 @@ impl<'de> Deserialize<'de> for PlannerParams {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let mut map = Mapping::deserialize(d)?;
         let mut p = PlannerParams::default();
-        let mut take = |key: &str| map.remove(key);
-        let field = |key: &str, e: serde_yaml::Error| D::Error::custom(format!("parameter `{key}`: {e}"));
-        if let Some(v) = take("ship_file") {
-            p.ship_file = serde_yaml::from_value(v).map_err(|e| field("ship_file", e))?;
+        if let Some(v) = take_key(&mut map, "ship_file")? {
+            p.ship_file = v;
         }
-        if let Some(v) = take("route_file") {
-            p.route_file = serde_yaml::from_value(v).map_err(|e| field("route_file", e))?;
+        if let Some(v) = take_key(&mut map, "route_file")? {
+            p.route_file = v;
         }
-        if let Some(v) = take("plan_id") {
-            p.plan_id = serde_yaml::from_value(v).map_err(|e| field("plan_id", e))?;
+        if let Some(v) = take_key(&mut map, "plan_id")? {
+            p.plan_id = v;
         }
-        if let Some(v) = take("diagnostics_period_s") {
-            p.diagnostics_period_s = serde_yaml::from_value(v).map_err(|e| field("diagnostics_period_s", e))?;
+        if let Some(v) = take_key(&mut map, "diagnostics_period_s")? {
+            p.diagnostics_period_s = v;
         }
-        p.settings = serde_path_to_error::deserialize(Value::Mapping(map)).map_err(|e| {
-            let path = e.path().to_string();
-            let mut reason = e.inner().to_string();
-            if !path.contains('.') && reason.starts_with("unknown field") {
-                reason.push_str(&format!(
-                    ", or one of the node's own {}",
-                    NODE_KEYS.map(|k| format!("`{k}`")).join(", ")
-                ));
-            }
-            D::Error::custom(format!("parameter `{path}`: {reason}"))
-        })?;
+        p.settings = engine_part(map, &NODE_KEYS)?;
         Ok(p)
     }
 }
 
 impl Serialize for PlannerParams {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::Error as _;
-        let mut map = Mapping::new();
-        map.insert("ship_file".into(), self.ship_file.clone().into());
-        map.insert("route_file".into(), self.route_file.clone().into());
-        map.insert("plan_id".into(), self.plan_id.clone().into());
-        map.insert("diagnostics_period_s".into(), self.diagnostics_period_s.into());
-        if let Value::Mapping(settings) = serde_yaml::to_value(&self.settings).map_err(S::Error::custom)? {
-            for (k, v) in settings {
-                map.insert(k, v);
-            }
-        }
-        map.serialize(s)
+        let mut node = Mapping::new();
+        node.insert("ship_file".into(), self.ship_file.clone().into());
+        node.insert("route_file".into(), self.route_file.clone().into());
+        node.insert("plan_id".into(), self.plan_id.clone().into());
+        node.insert("diagnostics_period_s".into(), self.diagnostics_period_s.into());
+        merged_map::<S>(node, &self.settings)?.serialize(s)
     }
 }
 

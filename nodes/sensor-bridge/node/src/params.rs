@@ -3,10 +3,9 @@
 //! `sensor_bridge_engine::BridgeConfig`), all in one `ros__parameters` map.
 
 use sensor_bridge_engine::BridgeConfig;
-use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use serde_yaml::{Mapping, Value};
-use usv_node::params::check;
+use usv_node::params::{check, engine_part, merged_map, take_key};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct BridgeParams {
@@ -37,51 +36,27 @@ impl<'de> Deserialize<'de> for BridgeParams {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let mut map = Mapping::deserialize(d)?;
         let mut p = BridgeParams::default();
-        if let Some(v) = map.remove("inputs") {
-            p.inputs = serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("inputs: {e}")))?;
+        if let Some(v) = take_key(&mut map, "inputs")? {
+            p.inputs = v;
         }
-        if let Some(v) = map.remove("health_period_s") {
-            p.health_period_s =
-                serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("health_period_s: {e}")))?;
+        if let Some(v) = take_key(&mut map, "health_period_s")? {
+            p.health_period_s = v;
         }
-        if let Some(v) = map.remove("diagnostics_period_s") {
-            p.diagnostics_period_s =
-                serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("diagnostics_period_s: {e}")))?;
+        if let Some(v) = take_key(&mut map, "diagnostics_period_s")? {
+            p.diagnostics_period_s = v;
         }
-        // What is left must be the engine's; its own serde rejects unknown keys.
-        // The path is kept so the message names the section (`heading.gyro_eror`).
-        p.engine = serde_path_to_error::deserialize(Value::Mapping(map)).map_err(|e| {
-            let path = e.path().to_string();
-            let mut reason = e.inner().to_string();
-            if !path.contains('.') && reason.starts_with("unknown field") {
-                reason.push_str(&format!(
-                    ", or one of the node's own {}",
-                    NODE_KEYS.map(|k| format!("`{k}`")).join(", ")
-                ));
-            }
-            if path == "." {
-                D::Error::custom(reason)
-            } else {
-                D::Error::custom(format!("parameter `{path}`: {reason}"))
-            }
-        })?;
+        p.engine = engine_part(map, &NODE_KEYS)?;
         Ok(p)
     }
 }
 
 impl Serialize for BridgeParams {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::Error as _;
-        let mut map = Mapping::new();
-        map.insert("inputs".into(), serde_yaml::to_value(&self.inputs).map_err(S::Error::custom)?);
-        map.insert("health_period_s".into(), self.health_period_s.into());
-        map.insert("diagnostics_period_s".into(), self.diagnostics_period_s.into());
-        if let Value::Mapping(engine) = serde_yaml::to_value(&self.engine).map_err(S::Error::custom)? {
-            for (k, v) in engine {
-                map.insert(k, v);
-            }
-        }
-        map.serialize(s)
+        let mut node = Mapping::new();
+        node.insert("inputs".into(), self.inputs.iter().map(|i| Value::from(i.as_str())).collect::<Vec<_>>().into());
+        node.insert("health_period_s".into(), self.health_period_s.into());
+        node.insert("diagnostics_period_s".into(), self.diagnostics_period_s.into());
+        merged_map::<S>(node, &self.engine)?.serialize(s)
     }
 }
 
