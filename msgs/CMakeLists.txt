@@ -12,6 +12,7 @@ find_package(diagnostic_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AisTarget.msg"
   "msg/CgState.msg"
+  "msg/CurrentEstimate.msg"
   "msg/Depth.msg"
   "msg/GnssVelocity.msg"
   "msg/Heading.msg"

@@ -110,6 +110,11 @@ pub const NAV_CG: Topic<CgState> =
     Topic::new("nav/cg", Qos::SENSOR_STREAM, "centre of gravity: position, heading, COG/SOG, drift angle, hull points");
 pub const NAV_CG_FIX: Topic<NavSatFix> =
     Topic::new("nav/cg/fix", Qos::SENSOR_STREAM, "centre of gravity as NavSatFix, for standard map tools");
+pub const NAV_CURRENT: Topic<CurrentEstimate> = Topic::new(
+    "nav/current",
+    Qos::SENSOR_STREAM,
+    "estimated set and drift of the current with covariance, leeway, drift angle",
+);
 pub const PLAN_ROUTE: Topic<Route> =
     Topic::new("plan/route", Qos::LATCHED_STATE, "route to plan, sent from shore (or loaded by the planner)");
 pub const PLAN_TRAJECTORY: Topic<Trajectory> = Topic::new(
@@ -136,6 +141,7 @@ pub fn all() -> Vec<TopicInfo> {
         SENSORS_HEALTH.info(),
         NAV_CG.info(),
         NAV_CG_FIX.info(),
+        NAV_CURRENT.info(),
         PLAN_ROUTE.info(),
         PLAN_TRAJECTORY.info(),
         DIAGNOSTICS.info(),

@@ -350,12 +350,38 @@ crate::ros_message!(
     [Header, Time, RouteWaypoint, TrajectorySegment, TurnPlan]
 );
 
+/// `usv_msgs/msg/CurrentEstimate` (`nav/current`): set and drift with covariance, leeway, drift angle.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct CurrentEstimate {
+    pub header: Header,
+    pub seq: u32,
+    pub initialised: bool,
+    pub observable: bool,
+    pub current_north_mps: f64,
+    pub current_east_mps: f64,
+    pub set_rad: f64,
+    pub drift_mps: f64,
+    pub current_covariance: [f64; 4],
+    pub drift_sigma_mps: f64,
+    pub set_sigma_rad: f64,
+    pub leeway_rad: f64,
+    pub leeway_valid: bool,
+    pub drift_angle_rad: f64,
+    pub drift_angle_valid: bool,
+    pub course_made_good_rad: f64,
+    pub speed_made_good_mps: f64,
+    pub made_good_valid: bool,
+    pub gnss_jumps_gated: u64,
+}
+crate::ros_message!(CurrentEstimate, "usv_msgs", "CurrentEstimate", "../msg/CurrentEstimate.msg", [Header]);
+
 /// Every `usv_msgs` type, for tests that check the `.msg` files and the build list.
 pub fn all_types() -> Vec<crate::TypeInfo> {
     use crate::RosMessage;
     vec![
         AisTarget::type_info(),
         CgState::type_info(),
+        CurrentEstimate::type_info(),
         Depth::type_info(),
         GnssVelocity::type_info(),
         Heading::type_info(),

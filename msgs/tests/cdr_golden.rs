@@ -389,6 +389,32 @@ fn samples() -> Cases {
     );
     c.add("default", CgState::default());
 
+    c.add(
+        "observable, set to starboard",
+        CurrentEstimate {
+            header: header(22, 32, ""),
+            seq: 7,
+            initialised: true,
+            observable: true,
+            current_north_mps: -0.29,
+            current_east_mps: 0.29,
+            set_rad: 2.356,
+            drift_mps: 0.41,
+            current_covariance: [0.0004, -0.0001, -0.0001, 0.0005],
+            drift_sigma_mps: 0.02,
+            set_sigma_rad: 0.05,
+            leeway_rad: -0.106,
+            leeway_valid: true,
+            drift_angle_rad: 0.03,
+            drift_angle_valid: true,
+            course_made_good_rad: 1.6,
+            speed_made_good_mps: 5.1,
+            made_good_valid: false,
+            gnss_jumps_gated: u64::MAX - 3,
+        },
+    );
+    c.add("default", CurrentEstimate::default());
+
     // --- plan -------------------------------------------------------------------
     let wp0 = RouteWaypoint {
         id: "WP0".into(),

@@ -35,12 +35,19 @@ const PACKAGE: &str = "usv_msgs";
 const UNIT_SUFFIXES: &[&str] = &["_rad", "_radps", "_mps", "_m", "_s", "_m2"];
 
 /// Float fields of usv_msgs without a unit suffix: (type, field, reason).
-const FLOAT_NAME_ALLOWED: &[(&str, &str, &str)] = &[(
-    "CgState",
-    "position_covariance",
-    "same name, layout and unit (m^2, ENU, row-major) as sensor_msgs/NavSatFix.position_covariance, \
-     so tools and readers can treat both alike; the unit is in the comment",
-)];
+const FLOAT_NAME_ALLOWED: &[(&str, &str, &str)] = &[
+    (
+        "CgState",
+        "position_covariance",
+        "same name, layout and unit (m^2, ENU, row-major) as sensor_msgs/NavSatFix.position_covariance, \
+         so tools and readers can treat both alike; the unit is in the comment",
+    ),
+    (
+        "CurrentEstimate",
+        "current_covariance",
+        "a covariance of velocities: its unit m^2/s^2 has no suffix of the list; it is in the comment",
+    ),
+];
 
 /// Fields of msgs/msg without any comment, reported to the lead:
 /// (file stem, field). Remove an entry once the `.msg` documents the field.

@@ -22,6 +22,7 @@ pub mod ellipsoid;
 pub mod frames;
 pub mod geodetic;
 pub mod rhumb;
+pub mod track;
 pub mod units;
 
 pub use ellipsoid::Ellipsoid;

@@ -1,0 +1,223 @@
+//! The plan in force, flattened from the trajectory matrices into one
+//! time-ordered polyline of CG points, with the wheel-over events.
+
+use usv_msgs::builtin_interfaces::Time;
+use usv_msgs::usv::Trajectory;
+use usv_msgs::usv::{TrajectoryPoint, TrajectorySegment};
+use usv_navmath::angle::interpolate_angle;
+use usv_navmath::rhumb::{rhumb_direct, rhumb_inverse};
+use usv_navmath::track::{TrackPosition, cross_track};
+use usv_navmath::{Ellipsoid, GeoPoint};
+
+#[derive(Debug, Clone)]
+pub(crate) struct PlanPoint {
+    pub pos: GeoPoint,
+    pub course_rad: f64,
+    pub speed_mps: f64,
+    pub time_s: f64,
+    pub segment: usize,
+    pub segment_kind: u8,
+    pub waypoint: usize,
+    /// Distance along the plan from its first point \[m\].
+    pub cum_m: f64,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct Turn {
+    pub name: String,
+    pub wheel_over_s: f64,
+    pub end_of_turn_s: f64,
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct Plan {
+    pub plan_id: String,
+    pub revision: u32,
+    pub start_time: Time,
+    pub points: Vec<PlanPoint>,
+    /// (port, starboard) limits of the leg arriving at each waypoint \[m\], 0 = none.
+    pub xtd: Vec<(f64, f64)>,
+    pub turns: Vec<Turn>,
+    pub end_s: f64,
+}
+
+/// The plan interpolated at one time.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PlanState {
+    pub pos: GeoPoint,
+    pub course_rad: f64,
+    pub speed_mps: f64,
+    pub along_m: f64,
+}
+
+/// The track abeam the CG.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Abeam {
+    pub track: TrackPosition,
+    /// Plan time of the abeam point \[s\].
+    pub time_s: f64,
+    /// Distance along the plan of the abeam point \[m\].
+    pub along_m: f64,
+    /// Planned course at the abeam point \[rad\].
+    pub course_rad: f64,
+    pub segment: usize,
+    pub waypoint: usize,
+    pub segment_kind: u8,
+}
+
+fn waypoint_name(t: &Trajectory, k: usize) -> String {
+    match t.waypoints.get(k) {
+        Some(w) if !w.id.is_empty() && w.id.len() <= 64 => w.id.clone(),
+        _ => format!("WP{k}"),
+    }
+}
+
+fn usable(p: &TrajectoryPoint) -> bool {
+    GeoPoint::new(p.latitude_rad, p.longitude_rad, 0.0).is_valid()
+        && p.course_rad.is_finite()
+        && p.speed_mps.is_finite()
+        && p.time_s.is_finite()
+}
+
+impl Plan {
+    /// Flattens a trajectory; `Err` with the reason when it cannot be followed.
+    pub fn from_msg(ell: &Ellipsoid, t: &Trajectory) -> Result<Plan, String> {
+        let mut points: Vec<PlanPoint> = Vec::new();
+        let mut wo: Vec<(usize, f64)> = Vec::new();
+        let mut eot: Vec<(usize, f64)> = Vec::new();
+        for (si, seg) in t.segments.iter().enumerate() {
+            let seg: &TrajectorySegment = seg;
+            let wp = usize::try_from(seg.waypoint_index).unwrap_or(usize::MAX);
+            for p in &seg.points {
+                if !usable(p) {
+                    return Err(format!("segment {si}: a point is not finite or out of range"));
+                }
+                let pos = GeoPoint::new(p.latitude_rad, p.longitude_rad, 0.0);
+                let cum_m = match points.last() {
+                    Some(last) if p.time_s < last.time_s => {
+                        return Err(format!("segment {si}: time_s goes backwards ({} < {})", p.time_s, last.time_s));
+                    }
+                    Some(last) => last.cum_m + rhumb_inverse(ell, &last.pos, &pos).distance_m,
+                    None => 0.0,
+                };
+                match p.kind {
+                    TrajectoryPoint::KIND_WHEEL_OVER => wo.push((wp, p.time_s)),
+                    TrajectoryPoint::KIND_END_OF_TURN => eot.push((wp, p.time_s)),
+                    _ => {}
+                }
+                points.push(PlanPoint {
+                    pos,
+                    course_rad: p.course_rad,
+                    speed_mps: p.speed_mps,
+                    time_s: p.time_s,
+                    segment: si,
+                    segment_kind: seg.kind,
+                    waypoint: wp,
+                    cum_m,
+                });
+            }
+        }
+        let (Some(first), Some(last)) = (points.first(), points.last()) else {
+            return Err("the plan has no points".into());
+        };
+        if points.len() < 2 || last.time_s <= first.time_s || !last.cum_m.is_finite() {
+            return Err("the plan needs at least two points spanning a positive time".into());
+        }
+        let end_s = last.time_s;
+        let mut turns: Vec<Turn> = Vec::new();
+        for (k, t_wo) in wo {
+            if turns.iter().any(|tn| tn.name == waypoint_name(t, k)) {
+                continue;
+            }
+            let t_eot = eot.iter().find(|(w, te)| *w == k && *te >= t_wo).map_or(t_wo, |(_, te)| *te);
+            turns.push(Turn { name: waypoint_name(t, k), wheel_over_s: t_wo, end_of_turn_s: t_eot });
+        }
+        let xtd = t
+            .waypoints
+            .iter()
+            .map(|w| {
+                let lim = |v: f64| if v.is_finite() && v > 0.0 { v } else { 0.0 };
+                (lim(w.port_xtd_m), lim(w.starboard_xtd_m))
+            })
+            .collect();
+        Ok(Plan {
+            plan_id: t.plan_id.chars().take(128).collect(),
+            revision: t.revision,
+            start_time: t.start_time,
+            points,
+            xtd,
+            turns,
+            end_s,
+        })
+    }
+
+    pub fn first_s(&self) -> f64 {
+        self.points.first().map_or(0.0, |p| p.time_s)
+    }
+
+    /// The plan point for plan time `t_s` (clamped to the plan).
+    pub fn at(&self, ell: &Ellipsoid, t_s: f64) -> Option<PlanState> {
+        let n = self.points.len();
+        let i = self.points.partition_point(|p| p.time_s <= t_s).clamp(1, n.checked_sub(1)?) - 1;
+        let (a, b) = (self.points.get(i)?, self.points.get(i + 1)?);
+        let dt = b.time_s - a.time_s;
+        let frac = if dt > 0.0 { ((t_s - a.time_s) / dt).clamp(0.0, 1.0) } else { 0.0 };
+        let leg = rhumb_inverse(ell, &a.pos, &b.pos);
+        let pos = rhumb_direct(ell, &a.pos, leg.course_rad, frac * leg.distance_m).ok()?;
+        Some(PlanState {
+            pos,
+            course_rad: interpolate_angle(a.course_rad, b.course_rad, frac),
+            speed_mps: a.speed_mps + frac * (b.speed_mps - a.speed_mps),
+            along_m: a.cum_m + frac * (b.cum_m - a.cum_m),
+        })
+    }
+
+    /// The plan track abeam `p`: the point pair near plan time `t_s`
+    /// (± `window_s`) whose segment is closest to `p`.
+    pub fn abeam(&self, ell: &Ellipsoid, p: &GeoPoint, t_s: f64, window_s: f64) -> Option<Abeam> {
+        let mut best: Option<(f64, Abeam)> = None;
+        for (a, b) in self.points.iter().zip(self.points.iter().skip(1)) {
+            if b.time_s < t_s - window_s || a.time_s > t_s + window_s {
+                continue;
+            }
+            let Ok(track) = cross_track(ell, &a.pos, &b.pos, p) else { continue };
+            let len = track.leg_length_m;
+            let outside = (-track.along_track_m).max(track.along_track_m - len).max(0.0);
+            let score = track.xte_m.abs() + outside;
+            if best.as_ref().is_some_and(|(s, _)| *s <= score) {
+                continue;
+            }
+            let frac = (track.along_track_m / len).clamp(0.0, 1.0);
+            best = Some((
+                score,
+                Abeam {
+                    track,
+                    time_s: a.time_s + frac * (b.time_s - a.time_s),
+                    along_m: a.cum_m + frac * (b.cum_m - a.cum_m),
+                    course_rad: interpolate_angle(a.course_rad, b.course_rad, frac),
+                    segment: a.segment,
+                    waypoint: a.waypoint,
+                    segment_kind: a.segment_kind,
+                },
+            ));
+        }
+        best.map(|(_, a)| a)
+    }
+
+    /// (port, starboard) limits for the track abeam \[m\]: the leg's, or on an
+    /// arc the tighter of the legs before and after the turn; `default_m`
+    /// where a waypoint gives none.
+    pub fn limits(&self, ab: &Abeam, default_m: f64) -> (f64, f64) {
+        let get = |k: usize| -> (f64, f64) {
+            let (p, s) = self.xtd.get(k).copied().unwrap_or((0.0, 0.0));
+            (if p > 0.0 { p } else { default_m }, if s > 0.0 { s } else { default_m })
+        };
+        let here = get(ab.waypoint);
+        if ab.segment_kind == TrajectorySegment::KIND_ARC {
+            let next = get(ab.waypoint.saturating_add(1));
+            (here.0.min(next.0), here.1.min(next.1))
+        } else {
+            here
+        }
+    }
+}
