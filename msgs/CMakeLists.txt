@@ -11,6 +11,9 @@ find_package(diagnostic_msgs REQUIRED)
 # Keep this list in step with msgs/src/usv.rs (the test msgs/tests/msg_files.rs checks it).
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AisTarget.msg"
+  "msg/AlarmAck.msg"
+  "msg/Alert.msg"
+  "msg/AlertList.msg"
   "msg/CgState.msg"
   "msg/CurrentEstimate.msg"
   "msg/Depth.msg"

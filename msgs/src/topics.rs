@@ -122,6 +122,13 @@ pub const PLAN_TRAJECTORY: Topic<Trajectory> = Topic::new(
     Qos::LATCHED_STATE,
     "the plan: trajectory matrices of the CG, turns, passage time; id and revision",
 );
+pub const ALARMS_STATE: Topic<AlertList> = Topic::new(
+    "alarms/state",
+    Qos::LATCHED_STATE,
+    "every alert with its BAM state (deviation, XTE, wheel-over, sensors lost, ...)",
+);
+pub const SHORE_ALARM_ACK: Topic<AlarmAck> =
+    Topic::new("shore/alarm_ack", Qos::EVENTS, "an operator's acknowledgement or silencing of an alert");
 pub const DIAGNOSTICS: Topic<DiagnosticArray> =
     Topic::new("/diagnostics", Qos::DIAGNOSTICS, "health and counters of every node (absolute name, ROS convention)");
 
@@ -144,6 +151,8 @@ pub fn all() -> Vec<TopicInfo> {
         NAV_CURRENT.info(),
         PLAN_ROUTE.info(),
         PLAN_TRAJECTORY.info(),
+        ALARMS_STATE.info(),
+        SHORE_ALARM_ACK.info(),
         DIAGNOSTICS.info(),
     ]
 }

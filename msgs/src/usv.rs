@@ -375,11 +375,77 @@ pub struct CurrentEstimate {
 }
 crate::ros_message!(CurrentEstimate, "usv_msgs", "CurrentEstimate", "../msg/CurrentEstimate.msg", [Header]);
 
+/// `usv_msgs/msg/Alert`: one BAM alert of the deviation alarm.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Alert {
+    pub id: String,
+    pub kind: u8,
+    pub priority: u8,
+    pub base_priority: u8,
+    pub state: u8,
+    pub escalated: bool,
+    pub text: String,
+    pub value: f64,
+    pub limit: f64,
+    pub raised_at: Time,
+    pub changed_at: Time,
+    pub acknowledged_by: String,
+}
+crate::ros_message!(Alert, "usv_msgs", "Alert", "../msg/Alert.msg", [Time]);
+impl Alert {
+    pub const KIND_DEVIATION: u8 = 0;
+    pub const KIND_CROSS_TRACK: u8 = 1;
+    pub const KIND_COURSE_DIFFERENCE: u8 = 2;
+    pub const KIND_TIME_LAG: u8 = 3;
+    pub const KIND_EARLY_COURSE_CHANGE: u8 = 4;
+    pub const KIND_WHEEL_OVER: u8 = 5;
+    pub const KIND_END_OF_TRACK: u8 = 6;
+    pub const KIND_POSITION_LOST: u8 = 7;
+    pub const KIND_HEADING_LOST: u8 = 8;
+    pub const KIND_LOG_LOST: u8 = 9;
+    pub const KIND_STALE_PLAN: u8 = 10;
+    pub const PRIORITY_CAUTION: u8 = 0;
+    pub const PRIORITY_WARNING: u8 = 1;
+    pub const PRIORITY_ALARM: u8 = 2;
+    pub const STATE_ACTIVE_UNACKNOWLEDGED: u8 = 0;
+    pub const STATE_ACTIVE_SILENCED: u8 = 1;
+    pub const STATE_ACTIVE_ACKNOWLEDGED: u8 = 2;
+    pub const STATE_RECTIFIED_UNACKNOWLEDGED: u8 = 3;
+    pub const STATE_NORMAL: u8 = 4;
+}
+
+/// `usv_msgs/msg/AlertList` (`alarms/state`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct AlertList {
+    pub header: Header,
+    pub plan_id: String,
+    pub plan_revision: u32,
+    pub alerts: Vec<Alert>,
+}
+crate::ros_message!(AlertList, "usv_msgs", "AlertList", "../msg/AlertList.msg", [Header, Alert]);
+
+/// `usv_msgs/msg/AlarmAck` (`shore/alarm_ack`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct AlarmAck {
+    pub header: Header,
+    pub alert_id: String,
+    pub by: String,
+    pub action: u8,
+}
+crate::ros_message!(AlarmAck, "usv_msgs", "AlarmAck", "../msg/AlarmAck.msg", [Header]);
+impl AlarmAck {
+    pub const ACTION_ACKNOWLEDGE: u8 = 0;
+    pub const ACTION_SILENCE: u8 = 1;
+}
+
 /// Every `usv_msgs` type, for tests that check the `.msg` files and the build list.
 pub fn all_types() -> Vec<crate::TypeInfo> {
     use crate::RosMessage;
     vec![
         AisTarget::type_info(),
+        AlarmAck::type_info(),
+        Alert::type_info(),
+        AlertList::type_info(),
         CgState::type_info(),
         CurrentEstimate::type_info(),
         Depth::type_info(),

@@ -415,6 +415,43 @@ fn samples() -> Cases {
     );
     c.add("default", CurrentEstimate::default());
 
+    let alert = Alert {
+        id: "wheel_over/WP3".into(),
+        kind: Alert::KIND_WHEEL_OVER,
+        priority: Alert::PRIORITY_ALARM,
+        base_priority: Alert::PRIORITY_WARNING,
+        state: Alert::STATE_ACTIVE_SILENCED,
+        escalated: true,
+        text: "Wheel-over WP3: put the rudder 10° to starboard".into(),
+        value: 0.0,
+        limit: 60.0,
+        raised_at: t(1_765_432_100, 5),
+        changed_at: t(1_765_432_130, 999_999_999),
+        acknowledged_by: String::new(),
+    };
+    c.add("escalated, silenced", alert.clone());
+    c.add("default", Alert::default());
+    c.add(
+        "two alerts",
+        AlertList {
+            header: header(23, 33, ""),
+            plan_id: "odesa-gulf".into(),
+            plan_revision: 2,
+            alerts: vec![alert, Alert { id: "xte".into(), state: Alert::STATE_NORMAL, ..Alert::default() }],
+        },
+    );
+    c.add("default", AlertList::default());
+    c.add(
+        "silence",
+        AlarmAck {
+            header: header(24, 34, ""),
+            alert_id: "deviation".into(),
+            by: "shore post Odesa-1".into(),
+            action: AlarmAck::ACTION_SILENCE,
+        },
+    );
+    c.add("default", AlarmAck::default());
+
     // --- plan -------------------------------------------------------------------
     let wp0 = RouteWaypoint {
         id: "WP0".into(),

@@ -42,6 +42,8 @@ const FLOAT_NAME_ALLOWED: &[(&str, &str, &str)] = &[
         "same name, layout and unit (m^2, ENU, row-major) as sensor_msgs/NavSatFix.position_covariance, \
          so tools and readers can treat both alike; the unit is in the comment",
     ),
+    ("Alert", "value", "its unit depends on the alert kind (m, rad or s), as the comment says"),
+    ("Alert", "limit", "its unit depends on the alert kind (m, rad or s), as the comment says"),
     (
         "CurrentEstimate",
         "current_covariance",
@@ -701,6 +703,13 @@ fn rust_constants() -> Vec<RustConst> {
         ],
         DiagnosticStatus => [OK, WARN, ERROR, STALE],
         RouteWaypoint => [GEOMETRY_LOXODROME, GEOMETRY_ORTHODROME],
+        Alert => [
+            KIND_DEVIATION, KIND_CROSS_TRACK, KIND_COURSE_DIFFERENCE, KIND_TIME_LAG, KIND_EARLY_COURSE_CHANGE,
+            KIND_WHEEL_OVER, KIND_END_OF_TRACK, KIND_POSITION_LOST, KIND_HEADING_LOST, KIND_LOG_LOST, KIND_STALE_PLAN,
+            PRIORITY_CAUTION, PRIORITY_WARNING, PRIORITY_ALARM, STATE_ACTIVE_UNACKNOWLEDGED, STATE_ACTIVE_SILENCED,
+            STATE_ACTIVE_ACKNOWLEDGED, STATE_RECTIFIED_UNACKNOWLEDGED, STATE_NORMAL,
+        ],
+        AlarmAck => [ACTION_ACKNOWLEDGE, ACTION_SILENCE],
         TrajectoryPoint => [KIND_LEG, KIND_WHEEL_OVER, KIND_ARC, KIND_END_OF_TURN, KIND_BRAKING_START, KIND_STOP],
         TrajectorySegment => [KIND_LEG, KIND_ARC],
     ]

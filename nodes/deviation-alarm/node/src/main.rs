@@ -1,0 +1,277 @@
+//! `deviation-alarm`: the shell around `deviation_alarm_engine::Engine`.
+//! Subscribes the plan, the CG, sensor health and the operators'
+//! acknowledgements; publishes the full alert list on `alarms/state`
+//! (reliable, transient local) whenever it changes, and a summary on
+//! /diagnostics.
+
+use clap::Parser;
+use deviation_alarm_engine::{Alert, AlertKind, AlertState, Engine, Input, Output, Params, Priority};
+use futures::{FutureExt, StreamExt};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde_yaml::Mapping;
+use std::time::Duration;
+use usv_msgs::diagnostic_msgs::{DiagnosticStatus, KeyValue};
+use usv_msgs::std_msgs::Header;
+use usv_msgs::topics;
+use usv_msgs::usv::{self as m, AlarmAck};
+use usv_node::params::{check, engine_part, merged_map, take_key};
+use usv_node::{DiagnosticsPublisher, NodeHandle, clock};
+
+const NODE_NAME: &str = "deviation_alarm";
+const NODE_KEYS: [&str; 2] = ["tick_period_s", "diagnostics_period_s"];
+
+#[derive(Parser)]
+#[command(name = "deviation-alarm", about = "Deviation of the CG from the plan, and the alerts of the track")]
+struct Args {
+    #[command(flatten)]
+    common: usv_node::CommonArgs,
+}
+
+/// The node's parameters beside the engine's.
+#[derive(Debug, Clone, PartialEq)]
+struct NodeParams {
+    /// How often the alerts are re-evaluated without new input [s], [0.1, 5]
+    /// (timers: re-alarm, escalation, lost sensors).
+    tick_period_s: f64,
+    /// Period of /diagnostics [s], [0.1, 60].
+    diagnostics_period_s: f64,
+    engine: Params,
+}
+
+impl Default for NodeParams {
+    fn default() -> Self {
+        NodeParams { tick_period_s: 0.5, diagnostics_period_s: 1.0, engine: Params::default() }
+    }
+}
+
+impl<'de> Deserialize<'de> for NodeParams {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let mut map = Mapping::deserialize(d)?;
+        let mut p = NodeParams::default();
+        if let Some(v) = take_key(&mut map, "tick_period_s")? {
+            p.tick_period_s = v;
+        }
+        if let Some(v) = take_key(&mut map, "diagnostics_period_s")? {
+            p.diagnostics_period_s = v;
+        }
+        p.engine = engine_part(map, &NODE_KEYS)?;
+        Ok(p)
+    }
+}
+
+impl Serialize for NodeParams {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut node = Mapping::new();
+        node.insert("tick_period_s".into(), self.tick_period_s.into());
+        node.insert("diagnostics_period_s".into(), self.diagnostics_period_s.into());
+        merged_map::<S>(node, &self.engine)?.serialize(s)
+    }
+}
+
+impl usv_node::NodeParams for NodeParams {
+    fn validate(&self) -> Vec<String> {
+        let mut problems = Vec::new();
+        check::in_range(&mut problems, "tick_period_s", self.tick_period_s, 0.1, 5.0, "s");
+        check::in_range(&mut problems, "diagnostics_period_s", self.diagnostics_period_s, 0.1, 60.0, "s");
+        if let Err(e) = self.engine.validate() {
+            problems.push(e.to_string());
+        }
+        problems
+    }
+}
+
+fn kind_code(k: AlertKind) -> u8 {
+    match k {
+        AlertKind::Deviation => m::Alert::KIND_DEVIATION,
+        AlertKind::CrossTrack => m::Alert::KIND_CROSS_TRACK,
+        AlertKind::CourseDifference => m::Alert::KIND_COURSE_DIFFERENCE,
+        AlertKind::TimeLag => m::Alert::KIND_TIME_LAG,
+        AlertKind::EarlyCourseChange => m::Alert::KIND_EARLY_COURSE_CHANGE,
+        AlertKind::WheelOver => m::Alert::KIND_WHEEL_OVER,
+        AlertKind::EndOfTrack => m::Alert::KIND_END_OF_TRACK,
+        AlertKind::PositionLost => m::Alert::KIND_POSITION_LOST,
+        AlertKind::HeadingLost => m::Alert::KIND_HEADING_LOST,
+        AlertKind::LogLost => m::Alert::KIND_LOG_LOST,
+        AlertKind::StalePlan => m::Alert::KIND_STALE_PLAN,
+    }
+}
+
+fn priority_code(p: Priority) -> u8 {
+    match p {
+        Priority::Caution => m::Alert::PRIORITY_CAUTION,
+        Priority::Warning => m::Alert::PRIORITY_WARNING,
+        Priority::Alarm => m::Alert::PRIORITY_ALARM,
+    }
+}
+
+fn state_code(s: AlertState) -> u8 {
+    match s {
+        AlertState::ActiveUnacknowledged => m::Alert::STATE_ACTIVE_UNACKNOWLEDGED,
+        AlertState::ActiveSilenced => m::Alert::STATE_ACTIVE_SILENCED,
+        AlertState::ActiveAcknowledged => m::Alert::STATE_ACTIVE_ACKNOWLEDGED,
+        AlertState::RectifiedUnacknowledged => m::Alert::STATE_RECTIFIED_UNACKNOWLEDGED,
+        AlertState::Normal => m::Alert::STATE_NORMAL,
+    }
+}
+
+fn alert_msg(a: &Alert) -> m::Alert {
+    m::Alert {
+        id: a.id.clone(),
+        kind: kind_code(a.kind),
+        priority: priority_code(a.priority),
+        base_priority: priority_code(a.base_priority),
+        state: state_code(a.state),
+        escalated: a.escalated,
+        text: a.text.clone(),
+        value: a.value,
+        limit: a.limit,
+        raised_at: a.raised_at,
+        changed_at: a.changed_at,
+        acknowledged_by: a.acknowledged_by.clone(),
+    }
+}
+
+fn main() {
+    let args = Args::parse();
+    usv_node::main_of(NODE_NAME, || run(&args.common));
+}
+
+fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
+    let subscribes = [
+        topics::PLAN_TRAJECTORY.info(),
+        topics::NAV_CG.info(),
+        topics::SENSORS_HEALTH.info(),
+        topics::SHORE_ALARM_ACK.info(),
+    ];
+    let publishes = [topics::ALARMS_STATE.info(), topics::DIAGNOSTICS.info()];
+    if usv_node::answer_info_flags::<NodeParams>(common, NODE_NAME, &subscribes, &publishes) {
+        return Ok(());
+    }
+    let params: NodeParams = usv_node::params::load(common.params_file.as_deref(), &common.namespace, NODE_NAME)?;
+    let mut engine = Engine::new(params.engine.clone()).map_err(|e| usv_node::StartError::Other(e.to_string()))?;
+
+    let mut node = NodeHandle::new(NODE_NAME, common)?;
+    let plans = node.subscription(&topics::PLAN_TRAJECTORY)?;
+    let cgs = node.subscription(&topics::NAV_CG)?;
+    let health = node.subscription(&topics::SENSORS_HEALTH)?;
+    let acks = node.subscription(&topics::SHORE_ALARM_ACK)?;
+    let alerts_pub = node.publisher(&topics::ALARMS_STATE)?;
+    let diagnostics = DiagnosticsPublisher::new(&mut node)?;
+    let spinner = node.spinner()?;
+    let executor = smol::Executor::new();
+    let spin_task = executor.spawn(spinner);
+    let tick_period = Duration::from_secs_f64(params.tick_period_s);
+    let diag_period = Duration::from_secs_f64(params.diagnostics_period_s);
+
+    smol::block_on(executor.run(async move {
+        let (mut plan_id, mut plan_revision) = (String::new(), 0u32);
+        let mut last_summary: Option<DiagnosticStatus> = None;
+        {
+            let mut plans = plans.stream().fuse();
+            let mut cgs = cgs.stream().fuse();
+            let mut health = health.stream().fuse();
+            let mut acks = acks.stream().fuse();
+            let mut tick = StreamExt::fuse(smol::Timer::interval(tick_period));
+            let mut diag = StreamExt::fuse(smol::Timer::interval(diag_period));
+            let mut stop = Box::pin(usv_node::shutdown::signal().fuse());
+            loop {
+                let input = futures::select! {
+                    p = plans.next() => p.map(|p| {
+                        plan_id.clone_from(&p.plan_id);
+                        plan_revision = p.revision;
+                        Input::Plan(Box::new(p))
+                    }),
+                    c = cgs.next() => c.map(|c| Input::Cg(Box::new(c))),
+                    h = health.next() => h.map(Input::SensorHealth),
+                    a = acks.next() => a.map(|a: AlarmAck| {
+                        tracing::info!(alert = %a.alert_id, by = %a.by, action = a.action, "operator action");
+                        if a.action == AlarmAck::ACTION_SILENCE {
+                            Input::Silence { alert_id: a.alert_id }
+                        } else {
+                            Input::Ack { alert_id: a.alert_id, by: a.by }
+                        }
+                    }),
+                    _ = tick.next() => Some(Input::Tick),
+                    _ = diag.next() => {
+                        let status = last_summary.clone().unwrap_or_else(|| {
+                            diagnostics.status(DiagnosticStatus::WARN, "alerts", "no summary yet", vec![])
+                        });
+                        diagnostics.publish(clock::now(), vec![status]);
+                        None
+                    }
+                    _ = stop => break,
+                };
+                let Some(input) = input else { continue };
+                let now = clock::now();
+                for out in engine.step(input, now) {
+                    match out {
+                        Output::Alerts(list) => alerts_pub.publish(m::AlertList {
+                            header: Header::new(list.stamp, ""),
+                            plan_id: plan_id.clone(),
+                            plan_revision,
+                            alerts: list.alerts.iter().map(alert_msg).collect(),
+                        }),
+                        Output::Summary(s) => {
+                            let level = match (s.highest, s.unacknowledged) {
+                                (Some(Priority::Alarm), _) => DiagnosticStatus::ERROR,
+                                (Some(_), _) => DiagnosticStatus::WARN,
+                                (None, _) => DiagnosticStatus::OK,
+                            };
+                            let values = vec![
+                                KeyValue::new("plan", format!("{} rev {}", s.plan_id, s.plan_revision)),
+                                KeyValue::new("active_alarms", s.active_alarms),
+                                KeyValue::new("active_warnings", s.active_warnings),
+                                KeyValue::new("active_cautions", s.active_cautions),
+                                KeyValue::new("unacknowledged", s.unacknowledged),
+                            ];
+                            let message = format!(
+                                "{} alarms, {} warnings, {} cautions active; {} unacknowledged",
+                                s.active_alarms, s.active_warnings, s.active_cautions, s.unacknowledged
+                            );
+                            last_summary = Some(diagnostics.status(level, "alerts", message, values));
+                        }
+                        Output::Deviation(d) => tracing::debug!(
+                            distance_m = d.distance_m,
+                            xte_m = d.xte_m,
+                            time_ahead_s = d.time_ahead_s,
+                            "deviation"
+                        ),
+                        Output::Rejected { what, reason } => tracing::warn!(%what, %reason, "input refused"),
+                    }
+                }
+            }
+        }
+        drop((plans, cgs, health, acks, alerts_pub, diagnostics));
+        usv_node::dds::leave(node, spin_task).await;
+    }));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+    use usv_node::NodeParams as _;
+
+    #[test]
+    fn defaults_are_valid_and_print_back() {
+        assert!(NodeParams::default().validate().is_empty(), "{:?}", NodeParams::default().validate());
+        let text = usv_node::params::defaults_yaml::<NodeParams>(NODE_NAME);
+        let back: NodeParams = usv_node::params::from_str(&text, Path::new("alarm.yaml"), "/usv", NODE_NAME).unwrap();
+        assert_eq!(back, NodeParams::default(), "{text}");
+    }
+
+    #[test]
+    fn every_engine_state_and_kind_has_its_wire_code() {
+        let states = [
+            AlertState::ActiveUnacknowledged,
+            AlertState::ActiveSilenced,
+            AlertState::ActiveAcknowledged,
+            AlertState::RectifiedUnacknowledged,
+            AlertState::Normal,
+        ];
+        let codes: Vec<u8> = states.iter().map(|s| state_code(*s)).collect();
+        assert_eq!(codes, vec![0, 1, 2, 3, 4]);
+        assert_eq!(priority_code(Priority::Alarm), m::Alert::PRIORITY_ALARM);
+    }
+}
