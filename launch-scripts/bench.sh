@@ -7,7 +7,7 @@ repo=$(cd "$here/.." && pwd)
 cd "$repo"
 . "$here/netns.sh"
 cargo build --release --workspace --bins
-export USV_BIN_DIR="$repo/target/release" ROS_DISTRO=jazzy USV_DDS_INTERFACES=127.0.0.1
+export USV_BIN_DIR="${CARGO_TARGET_DIR:-$repo/target}/release" ROS_DISTRO=jazzy USV_DDS_INTERFACES=127.0.0.1
 ns="usvbench$$"
 if [ "$(id -u)" = 0 ] && netns_up "$ns"; then
   trap 'netns_down "$ns"' EXIT

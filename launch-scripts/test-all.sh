@@ -39,7 +39,7 @@ echo "== build (debug, all targets)"
 cargo build --workspace --all-targets --locked
 
 export ROS_DISTRO=jazzy
-export USV_BIN_DIR="$repo/target/debug"
+export USV_BIN_DIR="${CARGO_TARGET_DIR:-$repo/target}/debug"
 # Belt and braces inside the namespace; the only protection outside it.
 export USV_DDS_INTERFACES=127.0.0.1
 ns="usvtest$$"

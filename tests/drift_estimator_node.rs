@@ -21,7 +21,7 @@ fn scripted_sensors_give_the_current_and_a_silent_log_makes_it_unobservable() {
     let dir = test_dir("drift_estimator_node");
     let domain = unique_domain();
     let port = 20000 + domain * 10 + 5;
-    let estimates = Listener::start(topics::NAV_CURRENT, domain, "/usv");
+    let estimates = Listener::start(topics::NAV_DRIFT, domain, "/usv");
     let _estimator = NodeProcess::start("drift-estimator", &[], domain, &dir);
     let _reducer = NodeProcess::start("cg-reducer", &[], domain, &dir);
     let input = format!("udp://127.0.0.1:{port}");
@@ -66,7 +66,7 @@ fn scripted_sensors_give_the_current_and_a_silent_log_makes_it_unobservable() {
             break;
         }
     }
-    let last: CurrentEstimate = estimates.snapshot().last().cloned().expect("no nav/current arrived");
+    let last: CurrentEstimate = estimates.snapshot().last().cloned().expect("no nav/drift arrived");
     assert!(last.initialised && last.observable, "{last:?}");
     let err_n = last.current_north_mps - 0.0;
     let err_e = last.current_east_mps - ve;

@@ -1,6 +1,6 @@
 # The stack's estimate of the current (set and drift) with its uncertainty,
 # the wind leeway and the drift angle (methods.md sections 3-5). Published on
-# nav/current by the drift estimator at every CG fix and once a second.
+# nav/drift by the drift estimator at every CG fix and once a second.
 
 # stamp: time the estimate is valid for. frame_id: empty.
 std_msgs/Header header

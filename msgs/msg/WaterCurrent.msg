@@ -1,5 +1,5 @@
 # Set and drift of the current as an instrument reports it (VDR).
-# Published on sensors/current. (The stack's own estimate is nav/current.)
+# Published on sensors/current. (The stack's own estimate is nav/drift.)
 
 # stamp: receive time of the sentence on the vessel computer.
 # frame_id: empty.

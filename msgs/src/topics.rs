@@ -45,6 +45,11 @@ impl Qos {
     /// Kept to depth 1: RustDDS re-sends history to late joiners.
     pub const LATCHED_STATE: Qos =
         Qos { reliability: Reliability::Reliable, durability: Durability::TransientLocal, depth: 1 };
+    /// Steering orders sent every control period: every one is wanted in
+    /// order (a lost rudder order is not replaced by the next for a whole
+    /// period), and only the newest matters, so reliable with depth 1.
+    pub const CONTROL_ORDERS: Qos =
+        Qos { reliability: Reliability::Reliable, durability: Durability::Volatile, depth: 1 };
     /// `/diagnostics` as ROS 2's diagnostic_updater publishes it.
     pub const DIAGNOSTICS: Qos =
         Qos { reliability: Reliability::Reliable, durability: Durability::Volatile, depth: 10 };
@@ -110,8 +115,8 @@ pub const NAV_CG: Topic<CgState> =
     Topic::new("nav/cg", Qos::SENSOR_STREAM, "centre of gravity: position, heading, COG/SOG, drift angle, hull points");
 pub const NAV_CG_FIX: Topic<NavSatFix> =
     Topic::new("nav/cg/fix", Qos::SENSOR_STREAM, "centre of gravity as NavSatFix, for standard map tools");
-pub const NAV_CURRENT: Topic<CurrentEstimate> = Topic::new(
-    "nav/current",
+pub const NAV_DRIFT: Topic<CurrentEstimate> = Topic::new(
+    "nav/drift",
     Qos::SENSOR_STREAM,
     "estimated set and drift of the current with covariance, leeway, drift angle",
 );
@@ -129,6 +134,31 @@ pub const ALARMS_STATE: Topic<AlertList> = Topic::new(
 );
 pub const SHORE_ALARM_ACK: Topic<AlarmAck> =
     Topic::new("shore/alarm_ack", Qos::EVENTS, "an operator's acknowledgement or silencing of an alert");
+pub const ALARMS_DEVIATION: Topic<TrackDeviation> = Topic::new(
+    "alarms/deviation",
+    Qos::SENSOR_STREAM,
+    "every CG fix against the plan: seed 001 displacement, XTE and limits, lag, course difference",
+);
+pub const SHORE_COMMAND: Topic<ControlCommand> = Topic::new(
+    "shore/command",
+    Qos::EVENTS,
+    "an operator's steering command: stop, manual rudder, heading hold, track",
+);
+pub const CONTROL_HEADING_ORDER: Topic<HeadingOrder> = Topic::new(
+    "control/heading_order",
+    Qos::CONTROL_ORDERS,
+    "heading (and rate of turn) to steer, for a ship with her own autopilot",
+);
+pub const CONTROL_RUDDER_ORDER: Topic<RudderOrder> = Topic::new(
+    "control/rudder_order",
+    Qos::CONTROL_ORDERS,
+    "rudder angle to put, limited in angle and rate, for a ship without an autopilot",
+);
+pub const CONTROL_STATUS: Topic<ControlStatus> = Topic::new(
+    "control/status",
+    Qos::LATCHED_STATE,
+    "controller mode and why, position source, place on the plan, XTE, lag, next wheel-over, parts of the order",
+);
 pub const DIAGNOSTICS: Topic<DiagnosticArray> =
     Topic::new("/diagnostics", Qos::DIAGNOSTICS, "health and counters of every node (absolute name, ROS convention)");
 
@@ -148,11 +178,16 @@ pub fn all() -> Vec<TopicInfo> {
         SENSORS_HEALTH.info(),
         NAV_CG.info(),
         NAV_CG_FIX.info(),
-        NAV_CURRENT.info(),
+        NAV_DRIFT.info(),
         PLAN_ROUTE.info(),
         PLAN_TRAJECTORY.info(),
         ALARMS_STATE.info(),
+        ALARMS_DEVIATION.info(),
         SHORE_ALARM_ACK.info(),
+        SHORE_COMMAND.info(),
+        CONTROL_HEADING_ORDER.info(),
+        CONTROL_RUDDER_ORDER.info(),
+        CONTROL_STATUS.info(),
         DIAGNOSTICS.info(),
     ]
 }

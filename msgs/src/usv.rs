@@ -350,7 +350,7 @@ crate::ros_message!(
     [Header, Time, RouteWaypoint, TrajectorySegment, TurnPlan]
 );
 
-/// `usv_msgs/msg/CurrentEstimate` (`nav/current`): set and drift with covariance, leeway, drift angle.
+/// `usv_msgs/msg/CurrentEstimate` (`nav/drift`): set and drift with covariance, leeway, drift angle.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct CurrentEstimate {
     pub header: Header,
@@ -438,6 +438,124 @@ impl AlarmAck {
     pub const ACTION_SILENCE: u8 = 1;
 }
 
+/// `usv_msgs/msg/ControlCommand` (`shore/command`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ControlCommand {
+    pub header: Header,
+    pub post_id: String,
+    pub mode: u8,
+    pub heading_rad: f64,
+    pub rudder_rad: f64,
+    pub plan_id: String,
+    pub plan_revision: u32,
+}
+crate::ros_message!(ControlCommand, "usv_msgs", "ControlCommand", "../msg/ControlCommand.msg", [Header]);
+impl ControlCommand {
+    pub const MODE_STOP: u8 = 0;
+    pub const MODE_MANUAL: u8 = 1;
+    pub const MODE_HEADING: u8 = 2;
+    pub const MODE_TRACK: u8 = 3;
+}
+
+/// `usv_msgs/msg/HeadingOrder` (`control/heading_order`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct HeadingOrder {
+    pub header: Header,
+    pub seq: u32,
+    pub mode: u8,
+    pub valid: bool,
+    pub heading_rad: f64,
+    pub rate_of_turn_radps: f64,
+    pub rudder_limit_rad: f64,
+}
+crate::ros_message!(HeadingOrder, "usv_msgs", "HeadingOrder", "../msg/HeadingOrder.msg", [Header]);
+
+/// `usv_msgs/msg/RudderOrder` (`control/rudder_order`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RudderOrder {
+    pub header: Header,
+    pub seq: u32,
+    pub mode: u8,
+    pub rudder_rad: f64,
+    pub rudder_limit_rad: f64,
+    pub rudder_rate_limit_radps: f64,
+}
+crate::ros_message!(RudderOrder, "usv_msgs", "RudderOrder", "../msg/RudderOrder.msg", [Header]);
+
+/// `usv_msgs/msg/ControlStatus` (`control/status`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ControlStatus {
+    pub header: Header,
+    pub seq: u32,
+    pub mode: u8,
+    pub mode_reason: String,
+    pub commanded_by: String,
+    pub position_source: u8,
+    pub dead_reckoning_s: f64,
+    pub heading_valid: bool,
+    pub plan_id: String,
+    pub plan_revision: u32,
+    pub track_valid: bool,
+    pub segment_index: u32,
+    pub segment_kind: u8,
+    pub point_index: u32,
+    pub waypoint_index: u32,
+    pub xte_m: f64,
+    pub along_track_m: f64,
+    pub time_ahead_s: f64,
+    pub distance_to_wheel_over_m: f64,
+    pub time_to_wheel_over_s: f64,
+    pub track_course_rad: f64,
+    pub feed_forward_rad: f64,
+    pub drift_correction_rad: f64,
+    pub cross_track_correction_rad: f64,
+    pub integral_rad: f64,
+    pub drift_angle_rad: f64,
+    pub heading_order_rad: f64,
+    pub heading_order_valid: bool,
+    pub rudder_order_rad: f64,
+}
+crate::ros_message!(ControlStatus, "usv_msgs", "ControlStatus", "../msg/ControlStatus.msg", [Header]);
+impl ControlStatus {
+    pub const MODE_STOP: u8 = 0;
+    pub const MODE_MANUAL: u8 = 1;
+    pub const MODE_HEADING: u8 = 2;
+    pub const MODE_TRACK: u8 = 3;
+    pub const POSITION_NONE: u8 = 0;
+    pub const POSITION_GNSS: u8 = 1;
+    pub const POSITION_DEAD_RECKONING: u8 = 2;
+}
+
+/// `usv_msgs/msg/TrackDeviation` (`alarms/deviation`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TrackDeviation {
+    pub header: Header,
+    pub plan_id: String,
+    pub plan_revision: u32,
+    pub plan_time_s: f64,
+    pub planned_latitude_rad: f64,
+    pub planned_longitude_rad: f64,
+    pub planned_course_rad: f64,
+    pub planned_speed_mps: f64,
+    pub observed_latitude_rad: f64,
+    pub observed_longitude_rad: f64,
+    pub distance_m: f64,
+    pub direction_rad: f64,
+    pub allowed_m: f64,
+    pub track_valid: bool,
+    pub xte_m: f64,
+    pub port_limit_m: f64,
+    pub starboard_limit_m: f64,
+    pub along_track_m: f64,
+    pub planned_along_track_m: f64,
+    pub time_ahead_s: f64,
+    pub course_difference_rad: f64,
+    pub course_valid: bool,
+    pub segment_index: u32,
+    pub waypoint_index: u32,
+}
+crate::ros_message!(TrackDeviation, "usv_msgs", "TrackDeviation", "../msg/TrackDeviation.msg", [Header]);
+
 /// Every `usv_msgs` type, for tests that check the `.msg` files and the build list.
 pub fn all_types() -> Vec<crate::TypeInfo> {
     use crate::RosMessage;
@@ -447,17 +565,22 @@ pub fn all_types() -> Vec<crate::TypeInfo> {
         Alert::type_info(),
         AlertList::type_info(),
         CgState::type_info(),
+        ControlCommand::type_info(),
+        ControlStatus::type_info(),
         CurrentEstimate::type_info(),
         Depth::type_info(),
         GnssVelocity::type_info(),
         Heading::type_info(),
+        HeadingOrder::type_info(),
         HullPoint::type_info(),
         NmeaSentence::type_info(),
         Route::type_info(),
         RouteWaypoint::type_info(),
         Rudder::type_info(),
+        RudderOrder::type_info(),
         SensorHealth::type_info(),
         SensorStream::type_info(),
+        TrackDeviation::type_info(),
         Trajectory::type_info(),
         TrajectoryPoint::type_info(),
         TrajectorySegment::type_info(),

@@ -452,6 +452,112 @@ fn samples() -> Cases {
     );
     c.add("default", AlarmAck::default());
 
+    // --- control ----------------------------------------------------------------
+    c.add(
+        "track on a given plan",
+        ControlCommand {
+            header: header(25, 35, ""),
+            post_id: "shore post Odesa-1".into(),
+            mode: ControlCommand::MODE_TRACK,
+            // NaN ("hold the present heading") is left out: JSON has no NaN.
+            heading_rad: 1.5,
+            rudder_rad: 0.0,
+            plan_id: "odesa-gulf".into(),
+            plan_revision: 3,
+        },
+    );
+    c.add("default", ControlCommand::default());
+    c.add(
+        "on an arc",
+        HeadingOrder {
+            header: header(26, 36, ""),
+            seq: 7,
+            mode: ControlStatus::MODE_TRACK,
+            valid: true,
+            heading_rad: 5.934_119_456_780_721,
+            rate_of_turn_radps: -0.004_363_323,
+            rudder_limit_rad: 0.349_065_850_398_865_9,
+        },
+    );
+    c.add("default", HeadingOrder::default());
+    c.add(
+        "port rudder",
+        RudderOrder {
+            header: header(27, 37, ""),
+            seq: 4_000_000_000,
+            mode: ControlStatus::MODE_MANUAL,
+            rudder_rad: -0.174_532_925_199_432_95,
+            rudder_limit_rad: 0.610_865_238_198_015_3,
+            rudder_rate_limit_radps: 0.040_666_171_571_277_9,
+        },
+    );
+    c.add("default", RudderOrder::default());
+    c.add(
+        "dead reckoning on a leg",
+        ControlStatus {
+            header: header(28, 38, ""),
+            seq: 12,
+            mode: ControlStatus::MODE_TRACK,
+            mode_reason: "position lost: dead reckoning for 120 s".into(),
+            commanded_by: "shore post Odesa-1".into(),
+            position_source: ControlStatus::POSITION_DEAD_RECKONING,
+            dead_reckoning_s: 42.5,
+            heading_valid: true,
+            plan_id: "odesa-gulf".into(),
+            plan_revision: 3,
+            track_valid: true,
+            segment_index: 2,
+            segment_kind: TrajectorySegment::KIND_LEG,
+            point_index: 17,
+            waypoint_index: 1,
+            xte_m: -3.25,
+            along_track_m: 4012.5,
+            time_ahead_s: -12.0,
+            distance_to_wheel_over_m: 830.0,
+            time_to_wheel_over_s: 101.5,
+            track_course_rad: 5.028_9,
+            feed_forward_rad: -0.052,
+            drift_correction_rad: 0.004,
+            cross_track_correction_rad: 0.014,
+            integral_rad: -0.001,
+            drift_angle_rad: 0.047,
+            heading_order_rad: 4.993_9,
+            heading_order_valid: true,
+            rudder_order_rad: 0.02,
+        },
+    );
+    c.add("default", ControlStatus::default());
+    c.add(
+        "off track to port",
+        TrackDeviation {
+            header: header(29, 39, ""),
+            plan_id: "odesa-gulf".into(),
+            plan_revision: 3,
+            plan_time_s: 1520.25,
+            planned_latitude_rad: 0.808_131,
+            planned_longitude_rad: 0.535_655,
+            planned_course_rad: 5.028_9,
+            planned_speed_mps: 5.144_444,
+            observed_latitude_rad: 0.808_132_5,
+            observed_longitude_rad: 0.535_653,
+            distance_m: 10.6023,
+            direction_rad: 3.656_9,
+            allowed_m: 10.0,
+            track_valid: true,
+            xte_m: -9.8,
+            port_limit_m: 50.0,
+            starboard_limit_m: 40.0,
+            along_track_m: 7803.0,
+            planned_along_track_m: 7805.5,
+            time_ahead_s: -0.5,
+            course_difference_rad: -0.0123,
+            course_valid: true,
+            segment_index: 4,
+            waypoint_index: 2,
+        },
+    );
+    c.add("default", TrackDeviation::default());
+
     // --- plan -------------------------------------------------------------------
     let wp0 = RouteWaypoint {
         id: "WP0".into(),

@@ -710,6 +710,10 @@ fn rust_constants() -> Vec<RustConst> {
             STATE_ACTIVE_ACKNOWLEDGED, STATE_RECTIFIED_UNACKNOWLEDGED, STATE_NORMAL,
         ],
         AlarmAck => [ACTION_ACKNOWLEDGE, ACTION_SILENCE],
+        ControlCommand => [MODE_STOP, MODE_MANUAL, MODE_HEADING, MODE_TRACK],
+        ControlStatus => [
+            MODE_STOP, MODE_MANUAL, MODE_HEADING, MODE_TRACK, POSITION_NONE, POSITION_GNSS, POSITION_DEAD_RECKONING,
+        ],
         TrajectoryPoint => [KIND_LEG, KIND_WHEEL_OVER, KIND_ARC, KIND_END_OF_TURN, KIND_BRAKING_START, KIND_STOP],
         TrajectorySegment => [KIND_LEG, KIND_ARC],
     ]

@@ -40,13 +40,11 @@
 
 pub mod alert;
 pub mod params;
-mod plan;
 
 pub use alert::{Alert, AlertKind, AlertState, Priority, Refusal};
 pub use params::{Params, ParamsError};
 
 use alert::{Condition, Slot, hysteresis};
-use plan::Plan;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use usv_msgs::builtin_interfaces::Time;
@@ -54,6 +52,7 @@ use usv_msgs::usv::{CgState, SensorHealth, Trajectory};
 use usv_navmath::GeoPoint;
 use usv_navmath::angle::angle_diff;
 use usv_navmath::rhumb::rhumb_inverse;
+use usv_plan::Plan;
 
 /// Stream names in sensors/health.
 pub const HEADING_STREAM: &str = "sensors/heading";

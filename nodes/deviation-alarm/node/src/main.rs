@@ -1,11 +1,11 @@
 //! `deviation-alarm`: the shell around `deviation_alarm_engine::Engine`.
 //! Subscribes the plan, the CG, sensor health and the operators'
 //! acknowledgements; publishes the full alert list on `alarms/state`
-//! (reliable, transient local) whenever it changes, and a summary on
-//! /diagnostics.
+//! (reliable, transient local) whenever it changes, every CG checked against
+//! the plan on `alarms/deviation`, and a summary on /diagnostics.
 
 use clap::Parser;
-use deviation_alarm_engine::{Alert, AlertKind, AlertState, Engine, Input, Output, Params, Priority};
+use deviation_alarm_engine::{Alert, AlertKind, AlertState, Deviation, Engine, Input, Output, Params, Priority};
 use futures::{FutureExt, StreamExt};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use serde_yaml::Mapping;
@@ -131,6 +131,35 @@ fn alert_msg(a: &Alert) -> m::Alert {
     }
 }
 
+fn deviation_msg(d: &Deviation) -> m::TrackDeviation {
+    m::TrackDeviation {
+        header: Header::new(d.stamp, ""),
+        plan_id: d.plan_id.clone(),
+        plan_revision: d.plan_revision,
+        plan_time_s: d.plan_time_s,
+        planned_latitude_rad: d.planned_latitude_rad,
+        planned_longitude_rad: d.planned_longitude_rad,
+        planned_course_rad: d.planned_course_rad,
+        planned_speed_mps: d.planned_speed_mps,
+        observed_latitude_rad: d.observed_latitude_rad,
+        observed_longitude_rad: d.observed_longitude_rad,
+        distance_m: d.distance_m,
+        direction_rad: d.direction_rad,
+        allowed_m: d.allowed_m,
+        track_valid: d.track_valid,
+        xte_m: d.xte_m,
+        port_limit_m: d.port_limit_m,
+        starboard_limit_m: d.starboard_limit_m,
+        along_track_m: d.along_track_m,
+        planned_along_track_m: d.planned_along_track_m,
+        time_ahead_s: d.time_ahead_s,
+        course_difference_rad: d.course_difference_rad,
+        course_valid: d.course_valid,
+        segment_index: d.segment_index,
+        waypoint_index: d.waypoint_index,
+    }
+}
+
 fn main() {
     let args = Args::parse();
     usv_node::main_of(NODE_NAME, || run(&args.common));
@@ -143,7 +172,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
         topics::SENSORS_HEALTH.info(),
         topics::SHORE_ALARM_ACK.info(),
     ];
-    let publishes = [topics::ALARMS_STATE.info(), topics::DIAGNOSTICS.info()];
+    let publishes = [topics::ALARMS_STATE.info(), topics::ALARMS_DEVIATION.info(), topics::DIAGNOSTICS.info()];
     if usv_node::answer_info_flags::<NodeParams>(common, NODE_NAME, &subscribes, &publishes) {
         return Ok(());
     }
@@ -156,6 +185,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
     let health = node.subscription(&topics::SENSORS_HEALTH)?;
     let acks = node.subscription(&topics::SHORE_ALARM_ACK)?;
     let alerts_pub = node.publisher(&topics::ALARMS_STATE)?;
+    let deviation_pub = node.publisher(&topics::ALARMS_DEVIATION)?;
     let diagnostics = DiagnosticsPublisher::new(&mut node)?;
     let spinner = node.spinner()?;
     let executor = smol::Executor::new();
@@ -230,18 +260,13 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
                             );
                             last_summary = Some(diagnostics.status(level, "alerts", message, values));
                         }
-                        Output::Deviation(d) => tracing::debug!(
-                            distance_m = d.distance_m,
-                            xte_m = d.xte_m,
-                            time_ahead_s = d.time_ahead_s,
-                            "deviation"
-                        ),
+                        Output::Deviation(d) => deviation_pub.publish(deviation_msg(&d)),
                         Output::Rejected { what, reason } => tracing::warn!(%what, %reason, "input refused"),
                     }
                 }
             }
         }
-        drop((plans, cgs, health, acks, alerts_pub, diagnostics));
+        drop((plans, cgs, health, acks, alerts_pub, deviation_pub, diagnostics));
         usv_node::dds::leave(node, spin_task).await;
     }));
     Ok(())

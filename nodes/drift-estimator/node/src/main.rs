@@ -1,7 +1,7 @@
 //! `drift-estimator`: the shell around `drift_estimator_engine::DriftEstimator`.
 //! Subscribes the CG state, the log and the wind, hands each to the engine
 //! with its arrival time, ticks it once a second (so an unobservable current
-//! is still reported, with its growing covariance), publishes `nav/current`
+//! is still reported, with its growing covariance), publishes `nav/drift`
 //! and reports the engine's counters on /diagnostics.
 
 use clap::Parser;
@@ -143,7 +143,7 @@ fn diagnostic(d: &DiagnosticsPublisher, e: &DriftEstimate) -> DiagnosticStatus {
 
 fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
     let subscribes = [topics::NAV_CG.info(), topics::SENSORS_WATER_SPEED.info(), topics::SENSORS_WIND.info()];
-    let publishes = [topics::NAV_CURRENT.info(), topics::DIAGNOSTICS.info()];
+    let publishes = [topics::NAV_DRIFT.info(), topics::DIAGNOSTICS.info()];
     if usv_node::answer_info_flags::<Params>(common, NODE_NAME, &subscribes, &publishes) {
         return Ok(());
     }
@@ -155,7 +155,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
     let cgs = node.subscription(&topics::NAV_CG)?;
     let logs = node.subscription(&topics::SENSORS_WATER_SPEED)?;
     let winds = node.subscription(&topics::SENSORS_WIND)?;
-    let current_pub = node.publisher(&topics::NAV_CURRENT)?;
+    let current_pub = node.publisher(&topics::NAV_DRIFT)?;
     let diagnostics = DiagnosticsPublisher::new(&mut node)?;
     let spinner = node.spinner()?;
     let executor = smol::Executor::new();

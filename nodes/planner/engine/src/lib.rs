@@ -28,6 +28,7 @@ pub mod rtz;
 pub mod ship;
 pub mod svg;
 pub mod turn;
+pub mod wire;
 
 pub use plan::{Plan, PlanError, PlanSettings, PointKind, Segment, TrajectoryPoint, plan};
 pub use route::{Route, RouteError, load_route};

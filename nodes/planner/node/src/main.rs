@@ -4,7 +4,6 @@
 //!   planner plan --route FILE --ship FILE [--draught M] --out plan.json [--svg plan.svg]
 //!   planner turn --a-omega DEG_S --t1 S --t2 S --turn DEG --speed-kn KN
 
-mod convert;
 mod node;
 mod params;
 

@@ -5,9 +5,9 @@
 //! revision. A route that cannot be planned is refused with the reason on
 //! /diagnostics and in the log; the plan in force stays in force.
 
-use crate::convert;
 use crate::params::{PlannerParams, resolve};
 use futures::{FutureExt, StreamExt};
+use planner_engine::wire;
 use planner_engine::{Route, Ship};
 use std::sync::Arc;
 use std::time::Duration;
@@ -101,7 +101,7 @@ pub fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
                         (route, Ok(plan)) => {
                             revision += 1;
                             let id = if plan_id.is_empty() { route.name.clone() } else { plan_id.clone() };
-                            let msg = convert::trajectory_msg(&plan, &route, &id, revision, clock::now());
+                            let msg = wire::trajectory_msg(&plan, &route, &id, revision, clock::now());
                             trajectory_pub.publish(msg);
                             for w in &plan.warnings {
                                 tracing::warn!(route = %name, "{w}");
@@ -141,7 +141,7 @@ pub fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
                 futures::select! {
                     msg = incoming.next() => {
                         let Some(msg) = msg else { break };
-                        match convert::route_from_msg(&msg) {
+                        match wire::route_from_msg(&msg) {
                             Ok(route) => {
                                 let r = plan_and_publish(route, &mut status).await;
                                 apply(r, &mut status);

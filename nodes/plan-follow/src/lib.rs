@@ -1,5 +1,9 @@
-//! The plan in force, flattened from the trajectory matrices into one
-//! time-ordered polyline of CG points, with the wheel-over events.
+//! The plan in force, flattened from the trajectory matrices of
+//! `plan/trajectory` into one time-ordered polyline of CG points, with the
+//! turns and the leg limits: what the track controller follows and the
+//! deviation alarm checks against, so both read the plan the same way and
+//! measure XTE with the one function [`usv_navmath::track::cross_track`]
+//! (+ = starboard of the track).
 
 use usv_msgs::builtin_interfaces::Time;
 use usv_msgs::usv::Trajectory;
@@ -10,7 +14,7 @@ use usv_navmath::track::{TrackPosition, cross_track};
 use usv_navmath::{Ellipsoid, GeoPoint};
 
 #[derive(Debug, Clone)]
-pub(crate) struct PlanPoint {
+pub struct PlanPoint {
     pub pos: GeoPoint,
     pub course_rad: f64,
     pub speed_mps: f64,
@@ -20,17 +24,30 @@ pub(crate) struct PlanPoint {
     pub waypoint: usize,
     /// Distance along the plan from its first point \[m\].
     pub cum_m: f64,
+    /// Planned rudder from this point on \[rad\], + starboard.
+    pub rudder_rad: f64,
+    /// `TrajectoryPoint::KIND_*`.
+    pub kind: u8,
+    /// Index of the point within its segment.
+    pub index_in_segment: usize,
 }
 
 #[derive(Debug, Clone)]
-pub(crate) struct Turn {
+pub struct Turn {
     pub name: String,
+    /// Route waypoint the turn is made at.
+    pub waypoint: usize,
     pub wheel_over_s: f64,
     pub end_of_turn_s: f64,
+    /// Distance along the plan of the wheel-over point and of the end of turn \[m\].
+    pub wheel_over_along_m: f64,
+    pub end_of_turn_along_m: f64,
+    /// Turn angle \[rad\], + to starboard (from the plan's turn record; 0 when it has none).
+    pub turn_rad: f64,
 }
 
 #[derive(Debug, Clone)]
-pub(crate) struct Plan {
+pub struct Plan {
     pub plan_id: String,
     pub revision: u32,
     pub start_time: Time,
@@ -43,7 +60,7 @@ pub(crate) struct Plan {
 
 /// The plan interpolated at one time.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct PlanState {
+pub struct PlanState {
     pub pos: GeoPoint,
     pub course_rad: f64,
     pub speed_mps: f64,
@@ -52,7 +69,7 @@ pub(crate) struct PlanState {
 
 /// The track abeam the CG.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Abeam {
+pub struct Abeam {
     pub track: TrackPosition,
     /// Plan time of the abeam point \[s\].
     pub time_s: f64,
@@ -63,6 +80,12 @@ pub(crate) struct Abeam {
     pub segment: usize,
     pub waypoint: usize,
     pub segment_kind: u8,
+    /// Index into [`Plan::points`] of the point abeam is after (the track is
+    /// from it to the next point), and its index within its segment.
+    pub point_index: usize,
+    pub index_in_segment: usize,
+    /// Planned rudder of that stretch \[rad\], + starboard.
+    pub rudder_rad: f64,
 }
 
 fn waypoint_name(t: &Trajectory, k: usize) -> String {
@@ -83,13 +106,13 @@ impl Plan {
     /// Flattens a trajectory; `Err` with the reason when it cannot be followed.
     pub fn from_msg(ell: &Ellipsoid, t: &Trajectory) -> Result<Plan, String> {
         let mut points: Vec<PlanPoint> = Vec::new();
-        let mut wo: Vec<(usize, f64)> = Vec::new();
-        let mut eot: Vec<(usize, f64)> = Vec::new();
+        let mut wo: Vec<(usize, f64, f64)> = Vec::new();
+        let mut eot: Vec<(usize, f64, f64)> = Vec::new();
         for (si, seg) in t.segments.iter().enumerate() {
             let seg: &TrajectorySegment = seg;
             let wp = usize::try_from(seg.waypoint_index).unwrap_or(usize::MAX);
-            for p in &seg.points {
-                if !usable(p) {
+            for (index_in_segment, p) in seg.points.iter().enumerate() {
+                if !usable(p) || !p.rudder_rad.is_finite() {
                     return Err(format!("segment {si}: a point is not finite or out of range"));
                 }
                 let pos = GeoPoint::new(p.latitude_rad, p.longitude_rad, 0.0);
@@ -101,8 +124,8 @@ impl Plan {
                     None => 0.0,
                 };
                 match p.kind {
-                    TrajectoryPoint::KIND_WHEEL_OVER => wo.push((wp, p.time_s)),
-                    TrajectoryPoint::KIND_END_OF_TURN => eot.push((wp, p.time_s)),
+                    TrajectoryPoint::KIND_WHEEL_OVER => wo.push((wp, p.time_s, cum_m)),
+                    TrajectoryPoint::KIND_END_OF_TURN => eot.push((wp, p.time_s, cum_m)),
                     _ => {}
                 }
                 points.push(PlanPoint {
@@ -114,6 +137,9 @@ impl Plan {
                     segment_kind: seg.kind,
                     waypoint: wp,
                     cum_m,
+                    rudder_rad: p.rudder_rad,
+                    kind: p.kind,
+                    index_in_segment,
                 });
             }
         }
@@ -125,12 +151,25 @@ impl Plan {
         }
         let end_s = last.time_s;
         let mut turns: Vec<Turn> = Vec::new();
-        for (k, t_wo) in wo {
+        for (k, t_wo, s_wo) in wo {
             if turns.iter().any(|tn| tn.name == waypoint_name(t, k)) {
                 continue;
             }
-            let t_eot = eot.iter().find(|(w, te)| *w == k && *te >= t_wo).map_or(t_wo, |(_, te)| *te);
-            turns.push(Turn { name: waypoint_name(t, k), wheel_over_s: t_wo, end_of_turn_s: t_eot });
+            let (t_eot, s_eot) =
+                eot.iter().find(|(w, te, _)| *w == k && *te >= t_wo).map_or((t_wo, s_wo), |(_, te, se)| (*te, *se));
+            turns.push(Turn {
+                name: waypoint_name(t, k),
+                waypoint: k,
+                wheel_over_s: t_wo,
+                end_of_turn_s: t_eot,
+                wheel_over_along_m: s_wo,
+                end_of_turn_along_m: s_eot,
+                turn_rad: t
+                    .turns
+                    .iter()
+                    .find(|tp| usize::try_from(tp.waypoint_index).is_ok_and(|w| w == k))
+                    .map_or(0.0, |tp| if tp.turn_rad.is_finite() { tp.turn_rad } else { 0.0 }),
+            });
         }
         let xtd = t
             .waypoints
@@ -149,6 +188,21 @@ impl Plan {
             turns,
             end_s,
         })
+    }
+
+    /// The first turn whose wheel-over point is at or beyond `along_m`.
+    pub fn next_turn(&self, along_m: f64) -> Option<&Turn> {
+        self.turns.iter().find(|t| t.wheel_over_along_m >= along_m)
+    }
+
+    /// The turn whose arc contains `along_m` (wheel-over to end of turn).
+    pub fn turn_at(&self, along_m: f64) -> Option<&Turn> {
+        self.turns.iter().find(|t| t.wheel_over_along_m <= along_m && along_m <= t.end_of_turn_along_m)
+    }
+
+    /// Distance along the plan of its last point \[m\].
+    pub fn length_m(&self) -> f64 {
+        self.points.last().map_or(0.0, |p| p.cum_m)
     }
 
     pub fn first_s(&self) -> f64 {
@@ -175,9 +229,26 @@ impl Plan {
     /// The plan track abeam `p`: the point pair near plan time `t_s`
     /// (± `window_s`) whose segment is closest to `p`.
     pub fn abeam(&self, ell: &Ellipsoid, p: &GeoPoint, t_s: f64, window_s: f64) -> Option<Abeam> {
+        self.abeam_where(ell, p, |a, b| b.time_s >= t_s - window_s && a.time_s <= t_s + window_s)
+    }
+
+    /// The plan track abeam `p` among the stretches from `along_from_m` to
+    /// `along_to_m` along the plan: for a follower that knows where it was.
+    pub fn abeam_along(&self, ell: &Ellipsoid, p: &GeoPoint, along_from_m: f64, along_to_m: f64) -> Option<Abeam> {
+        self.abeam_where(ell, p, |a, b| b.cum_m >= along_from_m && a.cum_m <= along_to_m)
+    }
+
+    /// The stretch (pair of consecutive points) closest to `p` among those
+    /// `keep` accepts: |XTE| plus how far `p` is beyond either end of it.
+    fn abeam_where(
+        &self,
+        ell: &Ellipsoid,
+        p: &GeoPoint,
+        keep: impl Fn(&PlanPoint, &PlanPoint) -> bool,
+    ) -> Option<Abeam> {
         let mut best: Option<(f64, Abeam)> = None;
-        for (a, b) in self.points.iter().zip(self.points.iter().skip(1)) {
-            if b.time_s < t_s - window_s || a.time_s > t_s + window_s {
+        for (i, (a, b)) in self.points.iter().zip(self.points.iter().skip(1)).enumerate() {
+            if !keep(a, b) {
                 continue;
             }
             let Ok(track) = cross_track(ell, &a.pos, &b.pos, p) else { continue };
@@ -198,6 +269,9 @@ impl Plan {
                     segment: a.segment,
                     waypoint: a.waypoint,
                     segment_kind: a.segment_kind,
+                    point_index: i,
+                    index_in_segment: a.index_in_segment,
+                    rudder_rad: a.rudder_rad,
                 },
             ));
         }

@@ -3,9 +3,9 @@
 //! a NaN latitude from a faulty shore post must become a refused route, not a
 //! plan through nowhere.
 
-use planner_engine::geometry::LegGeometry;
-use planner_engine::plan::{Plan, SegmentKind};
-use planner_engine::route::{LegSpec, Route, Waypoint};
+use crate::geometry::LegGeometry;
+use crate::plan::{Plan, SegmentKind};
+use crate::route::{LegSpec, Route, Waypoint};
 use usv_msgs::builtin_interfaces::Time;
 use usv_msgs::std_msgs::Header;
 use usv_msgs::usv::{self as m, RouteWaypoint};
