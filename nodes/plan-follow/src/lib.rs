@@ -8,7 +8,7 @@
 use usv_msgs::builtin_interfaces::Time;
 use usv_msgs::usv::Trajectory;
 use usv_msgs::usv::{TrajectoryPoint, TrajectorySegment};
-use usv_navmath::angle::interpolate_angle;
+use usv_navmath::angle::{angle_diff, interpolate_angle};
 use usv_navmath::rhumb::{rhumb_direct, rhumb_inverse};
 use usv_navmath::track::{TrackPosition, cross_track};
 use usv_navmath::{Ellipsoid, GeoPoint};
@@ -100,6 +100,23 @@ fn usable(p: &TrajectoryPoint) -> bool {
         && p.course_rad.is_finite()
         && p.speed_mps.is_finite()
         && p.time_s.is_finite()
+}
+
+/// Where the planned track lies off the chord between two points whose
+/// planned courses differ (a turn arc) \[m\], + to starboard of the chord,
+/// `along_m` from the first point: the circular arc tangent to both courses,
+/// sagitta (c/2)·tan(Δψ/4), taken as a parabola across the chord. A
+/// starboard turn bulges to port of its chords; without this, a CG exactly
+/// on the planned arc would show the sagitta as cross-track error (6.5 m
+/// on a 300 m chord with 10° arc steps), and the controller would steer
+/// against it.
+fn arc_offset_m(course_a_rad: f64, course_b_rad: f64, chord_m: f64, along_m: f64) -> f64 {
+    let turn = angle_diff(course_b_rad, course_a_rad);
+    if turn.abs() < 1e-9 || chord_m <= 0.0 {
+        return 0.0;
+    }
+    let f = (along_m / chord_m).clamp(0.0, 1.0);
+    -(0.5 * chord_m * (0.25 * turn).tan()) * 4.0 * f * (1.0 - f)
 }
 
 impl Plan {
@@ -251,8 +268,9 @@ impl Plan {
             if !keep(a, b) {
                 continue;
             }
-            let Ok(track) = cross_track(ell, &a.pos, &b.pos, p) else { continue };
+            let Ok(mut track) = cross_track(ell, &a.pos, &b.pos, p) else { continue };
             let len = track.leg_length_m;
+            track.xte_m -= arc_offset_m(a.course_rad, b.course_rad, len, track.along_track_m);
             let outside = (-track.along_track_m).max(track.along_track_m - len).max(0.0);
             let score = track.xte_m.abs() + outside;
             if best.as_ref().is_some_and(|(s, _)| *s <= score) {
@@ -293,5 +311,28 @@ impl Plan {
         } else {
             here
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::arc_offset_m;
+
+    #[test]
+    fn the_arc_offset_is_the_sagitta_of_the_circle_tangent_to_both_courses() {
+        let r = 700.0;
+        for deg in [1.0f64, 5.0, 10.0, 20.0] {
+            let theta = deg.to_radians();
+            let chord = 2.0 * r * (0.5 * theta).sin();
+            let sagitta = r * (1.0 - (0.5 * theta).cos());
+            // A starboard turn lies to port of its chord, and vice versa.
+            let stbd = arc_offset_m(0.0, theta, chord, 0.5 * chord);
+            let port = arc_offset_m(theta, 0.0, chord, 0.5 * chord);
+            assert!((stbd + sagitta).abs() < 1e-9 * r, "{deg}°: {stbd} vs -{sagitta}");
+            assert!((port - sagitta).abs() < 1e-9 * r);
+            assert_eq!(arc_offset_m(0.0, theta, chord, 0.0), 0.0);
+            assert_eq!(arc_offset_m(0.0, theta, chord, chord), 0.0);
+        }
+        assert_eq!(arc_offset_m(1.0, 1.0, 100.0, 50.0), 0.0);
     }
 }

@@ -63,7 +63,7 @@
 pub mod params;
 pub mod steering;
 
-pub use params::{HeadingGains, OnHeadingLost, Params, ParamsError};
+pub use params::{ArcControl, HeadingGains, OnHeadingLost, Params, ParamsError};
 
 use drift_estimator_engine::leeway::LeewayModel;
 use drift_estimator_engine::steer::{SteeringWind, course_to_steer};
@@ -80,6 +80,12 @@ use usv_navmath::angle::{ssa, wrap_2pi};
 use usv_navmath::geodetic::offset_ned;
 use usv_navmath::rhumb::rhumb_inverse;
 use usv_plan::{Abeam, Plan};
+
+/// How far behind and ahead of the last abeam point the track is searched
+/// each period [m]: far more than a ship runs in a period or a DR drift moves
+/// the abeam point, and it keeps a looping route from matching the wrong leg.
+const SEARCH_BACK_M: f64 = 300.0;
+const SEARCH_AHEAD_M: f64 = 1500.0;
 
 /// What the engine is given.
 #[derive(Debug, Clone, PartialEq)]
@@ -259,8 +265,11 @@ struct TrackState {
 struct Guide {
     heading_order_rad: f64,
     order_rate_radps: f64,
-    /// On an arc: the rudder to put, bypassing the heading loop.
+    /// On an arc under the seed's rule: the rudder to put, bypassing the heading loop.
     rudder_rad: Option<f64>,
+    /// Rudder added to the heading loop's output (the planned rudder on an
+    /// arc under feedback control) [rad].
+    rudder_feed_forward_rad: f64,
 }
 
 /// The track controller.
@@ -740,7 +749,7 @@ impl Engine {
                         slew_heading(order, self.heading_target_rad, self.params.heading_order_rate_limit_radps, dt);
                     self.heading_order_rad = Some(o);
                     self.heading_order_rate_radps = rate;
-                    target = self.heading_loop(o, rate, h, dt, limit);
+                    target = self.heading_loop(o, rate, h, dt, limit, 0.0);
                     pid_now = true;
                 }
             }
@@ -753,14 +762,21 @@ impl Engine {
                             if let Some(r) = g.rudder_rad {
                                 target = r;
                             } else {
-                                target = self.heading_loop(g.heading_order_rad, g.order_rate_radps, h, dt, limit);
+                                target = self.heading_loop(
+                                    g.heading_order_rad,
+                                    g.order_rate_radps,
+                                    h,
+                                    dt,
+                                    limit,
+                                    g.rudder_feed_forward_rad,
+                                );
                                 pid_now = true;
                             }
                         }
                         Err(why) => {
                             self.fall_back_to_heading(&why, Level::Warning, out);
                             let hd = self.heading_order_rad.unwrap_or(h.heading_rad);
-                            target = self.heading_loop(hd, 0.0, h, dt, limit);
+                            target = self.heading_loop(hd, 0.0, h, dt, limit, 0.0);
                             pid_now = true;
                         }
                     }
@@ -772,14 +788,15 @@ impl Engine {
         self.emit(now, rudder, limit, heading.is_some(), position, out);
     }
 
-    /// Runs the heading PID; aligns it first when it takes over the rudder.
-    fn heading_loop(&mut self, order: f64, order_rate: f64, h: HeadingSample, dt: f64, limit: f64) -> f64 {
+    /// Runs the heading PID (plus a rudder feed-forward); aligns it first
+    /// when it takes over the rudder, so the hand-over is bumpless.
+    fn heading_loop(&mut self, order: f64, order_rate: f64, h: HeadingSample, dt: f64, limit: f64, ff: f64) -> f64 {
         let rate = h.rate_radps.unwrap_or(0.0);
         let e = HeadingError::new(order, h.heading_rad, rate, order_rate);
         if !self.pid_in_charge {
-            self.pid.align(e, self.limiter.last_rad(), limit);
+            self.pid.align(e, self.limiter.last_rad() - ff, limit);
         }
-        self.pid.update(e, dt, limit)
+        ff + self.pid.update(e, dt, limit)
     }
 
     fn report_transitions(&mut self, heading_valid: bool, source: Option<Source>, out: &mut Vec<Output>) {
@@ -852,7 +869,9 @@ impl Engine {
         let plan = self.plan.as_ref().ok_or("plan withdrawn")?;
         let t_plan = now.seconds_since(plan.start_time);
         let hint = self.track.along_hint_m;
-        let ab = plan.abeam_along(&ell, &p.pos, hint - 500.0, hint + 5000.0).ok_or("no plan track near the CG")?;
+        let ab = plan
+            .abeam_along(&ell, &p.pos, hint - SEARCH_BACK_M, hint + SEARCH_AHEAD_M)
+            .ok_or("no plan track near the CG")?;
         if ab.point_index + 2 >= plan.points.len() && ab.track.along_track_m >= ab.track.leg_length_m {
             return Err("end of track".into());
         }
@@ -863,6 +882,8 @@ impl Engine {
             _ => 0.0,
         };
         let gnss = p.source == Source::Gnss;
+        let cog =
+            self.fix_now(now).and_then(|f| f.velocity).filter(|(_, sog)| *sog >= prm.min_speed_mps).map(|(c, _)| c);
         let ff = self.feed_forward(now, ab.track.course_rad);
         let tr = &mut self.track;
         tr.along_hint_m = ab.along_m;
@@ -875,10 +896,40 @@ impl Engine {
                 tr.arc_correction_rad = 0.0;
                 tr.last_arc_observation = Some(now);
             }
+            if prm.arc_control == ArcControl::Feedback {
+                // The planned rudder as feed-forward, the heading loop on the
+                // planned course abeam (with the crab angle of the current
+                // and the cross-track term) at the planned rate of turn.
+                let lookahead = (speed * prm.observation_interval_s).max(prm.min_lookahead_m);
+                let xc = (-(ab.track.xte_m / lookahead).atan())
+                    .clamp(-prm.max_intercept_angle_rad, prm.max_intercept_angle_rad);
+                let ff_rad = ff.unwrap_or(0.0);
+                tr.parts = Parts {
+                    feed_forward_rad: ff_rad,
+                    cross_track_correction_rad: xc,
+                    integral_rad: tr.integral_rad,
+                    ..Parts::default()
+                };
+                return Ok(Guide {
+                    heading_order_rad: wrap_2pi(ab.course_rad + ff_rad + xc),
+                    order_rate_radps: arc_rate,
+                    rudder_rad: None,
+                    rudder_feed_forward_rad: ab.rudder_rad,
+                });
+            }
             let due = tr.last_arc_observation.is_none_or(|t| now.seconds_since(t) >= prm.arc_observation_interval_s);
             if due {
+                // "Drift to the inside": where the CG will be `arc_lead_s`
+                // on, from its course and rate of turn against the plan's —
+                // a ship lagging the planned turn already turns fast by the
+                // time it is seen outside, and more rudder then overshoots.
+                let lead = prm.arc_lead_s;
+                let course_diff = cog.map_or(0.0, |c| ssa(c - ab.course_rad));
+                let rate_diff = h.rate_radps.map_or(0.0, |r| r - arc_rate);
                 tr.last_arc_observation = Some(now);
-                let inside = ab.track.xte_m * turn_sign;
+                let predicted =
+                    ab.track.xte_m + speed * lead * course_diff.sin() + 0.5 * speed * lead * lead * rate_diff;
+                let inside = predicted * turn_sign;
                 tr.arc_correction_rad = if inside > prm.arc_deadband_m {
                     -prm.arc_rudder_correction_rad * turn_sign
                 } else if inside < -prm.arc_deadband_m {
@@ -893,6 +944,7 @@ impl Engine {
                 heading_order_rad: wrap_2pi(ab.course_rad),
                 order_rate_radps: arc_rate,
                 rudder_rad: Some(rudder),
+                rudder_feed_forward_rad: 0.0,
             });
         }
         tr.on_arc = false;
@@ -955,7 +1007,12 @@ impl Engine {
             cross_track_correction_rad: xc,
             integral_rad: tr.integral_rad,
         };
-        Ok(Guide { heading_order_rad: wrap_2pi(ab.track.course_rad + total), order_rate_radps: 0.0, rudder_rad: None })
+        Ok(Guide {
+            heading_order_rad: wrap_2pi(ab.track.course_rad + total),
+            order_rate_radps: 0.0,
+            rudder_rad: None,
+            rudder_feed_forward_rad: 0.0,
+        })
     }
 
     fn emit(

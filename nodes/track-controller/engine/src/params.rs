@@ -16,6 +16,21 @@ pub enum OnHeadingLost {
     Amidships,
 }
 
+/// How the rudder is worked on a turn arc.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ArcControl {
+    /// Seed 001: the planned rudder, corrected once per arc observation by
+    /// ±`arc_rudder_correction_rad` when the CG (predicted `arc_lead_s`
+    /// ahead) is outside the dead band, inside or outside the turn.
+    Seed001,
+    /// The planned rudder as feed-forward plus the heading loop on the
+    /// planned course abeam at the planned rate of turn, with the current's
+    /// crab angle and the cross-track term: what closes the loop when the
+    /// ship or the sea is not the plan's.
+    Feedback,
+}
+
 /// Parameters of [`crate::Engine`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -67,6 +82,8 @@ pub struct Params {
     pub use_drift_feed_forward: bool,
 
     // --- turn arcs (seed 001) -----------------------------------------------
+    /// How the rudder is worked on an arc.
+    pub arc_control: ArcControl,
     /// Correction of the planned rudder per observation on an arc [rad], ≥ 0
     /// (the seed: 5°), the interval of those observations [s] and the dead
     /// band of the CG's offset from the arc [m] within which the planned
@@ -74,6 +91,12 @@ pub struct Params {
     pub arc_rudder_correction_rad: f64,
     pub arc_observation_interval_s: f64,
     pub arc_deadband_m: f64,
+    /// The side of the arc is judged on where the CG will be this far ahead
+    /// [s], ≥ 0, at the rate it has been moving across the arc: a ship that
+    /// lags the planned turn has a large rate of turn by the time it is seen
+    /// to be outside, and more rudder then only makes it overshoot. About
+    /// the ship's T1 + T2 (the example container ship: 37 s).
+    pub arc_lead_s: f64,
 
     // --- approach (MSC.74(69) Annex 2) --------------------------------------
     /// Track control is engaged only when |XTE| ≤ this [m], > 0 ...
@@ -128,9 +151,11 @@ impl Default for Params {
             max_integral_rad: 5f64.to_radians(),
             integral_zone_m: 30.0,
             use_drift_feed_forward: true,
+            arc_control: ArcControl::Feedback,
             arc_rudder_correction_rad: 5f64.to_radians(),
             arc_observation_interval_s: 10.0,
             arc_deadband_m: 5.0,
+            arc_lead_s: 40.0,
             approach_max_xte_m: 200.0,
             approach_max_heading_difference_rad: 45f64.to_radians(),
             approach_min_distance_to_wheel_over_m: 300.0,
@@ -208,6 +233,7 @@ impl Params {
         let ai = self.arc_observation_interval_s;
         check("arc_observation_interval_s", ai, ai > 0.0, "> 0");
         check("arc_deadband_m", self.arc_deadband_m, self.arc_deadband_m >= 0.0, ">= 0");
+        check("arc_lead_s", self.arc_lead_s, self.arc_lead_s >= 0.0, ">= 0");
         check("approach_max_xte_m", self.approach_max_xte_m, self.approach_max_xte_m > 0.0, "> 0");
         let ah = self.approach_max_heading_difference_rad;
         check("approach_max_heading_difference_rad", ah, ah > 0.0 && ah <= PI, "in (0, π]");
