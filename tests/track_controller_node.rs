@@ -6,7 +6,8 @@
 //! the next wheel-over in control/status, the alarm must raise the XTE alarm
 //! with the same XTE (one function, one sign); when the GNSS goes silent the
 //! controller must dead-reckon and the alarm must raise position lost; a stop
-//! command must bring the rudder back amidships.
+//! command from the operator's tool (usv-command) must bring the rudder back
+//! amidships, and a track command for another plan must be refused.
 
 use std::net::UdpSocket;
 use std::time::{Duration, Instant};
@@ -211,23 +212,35 @@ fn five_nodes_close_the_loop_around_the_plan_with_orders_and_alerts() {
     assert!(run(15.0, false, &|| alert_state(&alerts.snapshot(), "position_lost").is_some()), "no position_lost alert");
     assert_eq!(statuses.snapshot().last().map(|s| s.mode), Some(ControlStatus::MODE_TRACK), "DR keeps track control");
 
-    // Stop from shore: rudder back amidships.
-    let stop = ControlCommand {
-        post_id: "shore post test".into(),
-        mode: ControlCommand::MODE_STOP,
-        ..ControlCommand::default()
+    // Stop from shore with the operator's command-line tool: rudder back amidships.
+    let usv_command = |args: Vec<String>| {
+        let domain = domain.to_string();
+        std::thread::spawn(move || {
+            let args: Vec<&str> = args.iter().map(String::as_str).collect();
+            run_to_exit("usv-command", &args, &[("ROS_DOMAIN_ID", domain.as_str())], Duration::from_secs(30))
+        })
     };
+    let stopping = usv_command(vec!["--post".into(), "shore post test".into(), "stop".into()]);
+    while !stopping.is_finished() {
+        send(true);
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    let (status, out, err) = stopping.join().expect("usv-command thread");
+    assert_eq!(status.and_then(|s| s.code()), Some(0), "usv-command stop: {out}{err}");
+    assert!(out.starts_with("ok: stop"), "{out}");
     let stopped =
         || rudders.snapshot().last().is_some_and(|r| r.mode == ControlStatus::MODE_STOP && r.rudder_rad == 0.0);
-    let mut ok = false;
-    for _ in 0..10 {
-        shore.publish(stop.clone());
-        if run(3.0, true, &stopped) {
-            ok = true;
-            break;
-        }
+    assert!(run(15.0, true, &stopped), "rudder not amidships after stop: {:?}", rudders.snapshot().last());
+
+    // Track on a plan other than the one in force is refused, with the reason.
+    let refusing = usv_command(vec!["track".into(), "--plan-id".into(), "some-other-plan".into()]);
+    while !refusing.is_finished() {
+        send(true);
+        std::thread::sleep(Duration::from_millis(200));
     }
-    assert!(ok, "rudder not amidships after stop: {:?}", rudders.snapshot().last());
+    let (status, out, err) = refusing.join().expect("usv-command thread");
+    assert_eq!(status.and_then(|s| s.code()), Some(1), "usv-command track: {out}{err}");
+    assert!(out.contains("track refused") && out.contains("some-other-plan"), "{out}");
     for s in statuses.snapshot() {
         assert!(non_finite_fields(&s).is_empty(), "{s:?}");
     }

@@ -496,7 +496,10 @@ impl Engine {
 
     fn ingest_drift(&mut self, d: &CurrentEstimate, now: Time) -> Result<(), String> {
         if !d.initialised {
-            return Err("estimate not initialised".into());
+            // Not bad input: the estimator has had no ground and water velocity
+            // yet (or restarted). There is simply no estimate to steer by.
+            self.drift = None;
+            return Ok(());
         }
         let leeway = if d.leeway_valid && d.leeway_rad.is_finite() { d.leeway_rad } else { 0.0 };
         if !(d.current_north_mps.is_finite() && d.current_east_mps.is_finite()) || leeway.abs() > 0.5 {

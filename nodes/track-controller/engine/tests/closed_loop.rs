@@ -307,6 +307,16 @@ fn after_a_step_in_cross_current_the_cg_returns_within_two_observation_intervals
     };
     let lookahead = (SPEED * params.observation_interval_s).max(params.min_lookahead_m);
     let beta = (0.5 / SPEED).atan();
+    let ship = sim_ship();
+    println!(
+        "ship: K = {:.4} 1/s, T1 = {:.2} s, T2 = {:.2} s, Norrbin α = {:.0} s²; PID on K, T = {:.1} s: {:?}",
+        ship.nomoto.k_per_s,
+        ship.nomoto.t1_s,
+        ship.nomoto.t2_s,
+        ship.nomoto.norrbin_alpha_s2,
+        params.nomoto_time_constant_s,
+        params.heading_gains()
+    );
     println!(
         "cross-current step 0.5 m/s at t = {step_at} s, U = {SPEED:.2} m/s, Δt_obs = {} s, Δ = {lookahead:.0} m",
         params.observation_interval_s

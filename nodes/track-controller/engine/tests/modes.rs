@@ -261,7 +261,7 @@ fn garbage_inputs_are_refused_and_never_reach_the_rudder() {
     assert_eq!(feed(&mut e, Input::Drift(Box::new(d.clone())), 100.2).rejected.len(), 1);
     d.current_north_mps = 0.0;
     d.initialised = false;
-    assert_eq!(feed(&mut e, Input::Drift(Box::new(d)), 100.2).rejected.len(), 1);
+    assert!(feed(&mut e, Input::Drift(Box::new(d)), 100.2).rejected.is_empty(), "no estimate yet is not an error");
     let future = cg(time(200.0), &on_first_leg(900.0, 0.0), 0.0, 0.0, 0.0, SPEED);
     assert_eq!(feed(&mut e, Input::Cg(Box::new(future)), 100.2).rejected.len(), 1);
     let mut c = command(ControlCommand::MODE_MANUAL);
