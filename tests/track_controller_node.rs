@@ -210,6 +210,10 @@ fn five_nodes_close_the_loop_around_the_plan_with_orders_and_alerts() {
     let dr = || statuses.snapshot().last().is_some_and(|s| s.position_source == ControlStatus::POSITION_DEAD_RECKONING);
     assert!(run(15.0, false, &dr), "no dead reckoning: {:?}", statuses.snapshot().last());
     assert!(run(15.0, false, &|| alert_state(&alerts.snapshot(), "position_lost").is_some()), "no position_lost alert");
+    assert!(
+        run(10.0, false, &|| alert_state(&alerts.snapshot(), "dead_reckoning").is_some()),
+        "the alarm did not raise dead_reckoning from control/status"
+    );
     assert_eq!(statuses.snapshot().last().map(|s| s.mode), Some(ControlStatus::MODE_TRACK), "DR keeps track control");
 
     // Stop from shore with the operator's command-line tool: rudder back amidships.

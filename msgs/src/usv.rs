@@ -404,6 +404,8 @@ impl Alert {
     pub const KIND_HEADING_LOST: u8 = 8;
     pub const KIND_LOG_LOST: u8 = 9;
     pub const KIND_STALE_PLAN: u8 = 10;
+    pub const KIND_TRACK_CONTROL: u8 = 11;
+    pub const KIND_DEAD_RECKONING: u8 = 12;
     pub const PRIORITY_CAUTION: u8 = 0;
     pub const PRIORITY_WARNING: u8 = 1;
     pub const PRIORITY_ALARM: u8 = 2;

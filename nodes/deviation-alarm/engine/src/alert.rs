@@ -73,6 +73,11 @@ pub enum AlertKind {
     LogLost,
     /// No plan, or past its end.
     StalePlan,
+    /// The track controller left the commanded mode by itself (heading
+    /// lost, dead reckoning expired, a plan it could not join, end of track).
+    TrackControl,
+    /// The track controller steers on dead reckoning (position lost).
+    DeadReckoning,
 }
 
 /// One alert as published: the BAM record plus the measured value.

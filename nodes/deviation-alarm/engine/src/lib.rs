@@ -21,6 +21,8 @@
 //! | `heading_lost` | alarm | `sensors/heading` stale in sensors/health, or the CG's heading invalid / older than `heading_age_limit_s` |
 //! | `log_lost` | warning | `sensors/water_speed` stale or missing in sensors/health, or no health report for `health_stale_s` |
 //! | `stale_plan` | warning | no valid plan (after `startup_grace_s`), or plan time past the last point + `stale_plan_after_end_s` |
+//! | `track_control` | alarm | control/status: the controller is not in the mode last commanded and says why (a fallback, not a refused command) |
+//! | `dead_reckoning` | warning | control/status: the controller steers on dead reckoning |
 //!
 //! Choices made here, for the controller and the shore to know:
 //! - The displacement (seed 001) is computed for the CG's own fix time
@@ -48,7 +50,7 @@ use alert::{Condition, Slot, hysteresis};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use usv_msgs::builtin_interfaces::Time;
-use usv_msgs::usv::{CgState, SensorHealth, Trajectory};
+use usv_msgs::usv::{CgState, ControlStatus, SensorHealth, Trajectory};
 use usv_navmath::GeoPoint;
 use usv_navmath::angle::angle_diff;
 use usv_navmath::rhumb::rhumb_inverse;
@@ -67,6 +69,8 @@ pub enum Input {
     Cg(Box<CgState>),
     /// Sensor freshness (sensors/health).
     SensorHealth(SensorHealth),
+    /// The track controller's state (control/status).
+    ControlStatus(Box<ControlStatus>),
     /// Acknowledge an alert (shore/alarm_ack).
     Ack { alert_id: String, by: String },
     /// Silence an alert for `realarm_period_s`.
@@ -208,6 +212,7 @@ pub struct Engine {
     plan: Option<Plan>,
     fix: Option<Fix>,
     health: Option<(Time, SensorHealth)>,
+    control: Option<(Time, ControlStatus)>,
     slots: BTreeMap<String, Slot>,
     last_summary: Option<Time>,
 }
@@ -226,6 +231,7 @@ impl Engine {
             plan: None,
             fix: None,
             health: None,
+            control: None,
             slots: BTreeMap::new(),
             last_summary: None,
         })
@@ -267,6 +273,7 @@ impl Engine {
                 Err(reason) => out.push(Output::Rejected { what: format!("cg seq {}", cg.seq), reason }),
             },
             Input::SensorHealth(h) => self.health = Some((now, h)),
+            Input::ControlStatus(c) => self.control = Some((now, *c)),
             Input::Ack { alert_id, by } => {
                 let by: String = by.chars().take(64).collect();
                 match self.slots.get_mut(&alert_id).map(|s| s.acknowledge(&by, now)) {
@@ -543,6 +550,42 @@ impl Engine {
             stale_text,
         ));
         let in_force = plan_t.is_some_and(|(pl, t)| !stale && t >= pl.first_s());
+
+        // The controller's own state: a fallback it made by itself, and dead
+        // reckoning. A silent controller is not judged here (its node's
+        // /diagnostics say so); a status older than `control_status_stale_s`
+        // counts as none.
+        let control =
+            self.control.as_ref().filter(|(t, _)| now.seconds_since(*t) <= p.control_status_stale_s).map(|(_, c)| c);
+        let fallback = control.filter(|c| !c.mode_reason.is_empty() && !c.mode_reason.contains(" refused: "));
+        v.push(cond(
+            "track_control",
+            AlertKind::TrackControl,
+            Priority::Alarm,
+            Some(fallback.is_some()),
+            f64::from(control.map_or(0, |c| c.mode)),
+            f64::from(ControlStatus::MODE_TRACK),
+            match fallback {
+                Some(c) => format!("Track control: {}", c.mode_reason.chars().take(160).collect::<String>()),
+                None => "Track control: as commanded".to_owned(),
+            },
+        ));
+        let dr = control.filter(|c| c.position_source == ControlStatus::POSITION_DEAD_RECKONING);
+        v.push(cond(
+            "dead_reckoning",
+            AlertKind::DeadReckoning,
+            Priority::Warning,
+            Some(dr.is_some()),
+            dr.map_or(0.0, |c| if c.dead_reckoning_s.is_finite() { c.dead_reckoning_s } else { 0.0 }),
+            0.0,
+            match dr {
+                Some(c) => format!(
+                    "Dead reckoning for {:.0} s: the controller steers without a position fix",
+                    c.dead_reckoning_s
+                ),
+                None => "Dead reckoning: not in use".to_owned(),
+            },
+        ));
 
         // Position-based checks: hold while the position is lost, clear
         // without a plan in force.

@@ -61,6 +61,8 @@ pub struct Params {
     /// After start, "no plan" / "no CG" / "no health report" alerts wait this
     /// long \[s\], ≥ 0. Default 10 s.
     pub startup_grace_s: f64,
+    /// A control/status older than this is not judged [s], > 0.
+    pub control_status_stale_s: f64,
     /// Period of the summary output \[s\], > 0. Default 10 s.
     pub summary_period_s: f64,
     /// Plan points within ± this of the present plan time are searched for
@@ -89,6 +91,7 @@ impl Default for Params {
             heading_age_limit_s: 1.0,
             health_stale_s: 5.0,
             stale_plan_after_end_s: 0.0,
+            control_status_stale_s: 5.0,
             startup_grace_s: 10.0,
             summary_period_s: 10.0,
             track_search_window_s: 600.0,
@@ -152,6 +155,7 @@ impl Params {
             ("health_stale_s", p.health_stale_s, true),
             ("stale_plan_after_end_s", p.stale_plan_after_end_s, false),
             ("startup_grace_s", p.startup_grace_s, false),
+            ("control_status_stale_s", p.control_status_stale_s, true),
             ("summary_period_s", p.summary_period_s, true),
             ("track_search_window_s", p.track_search_window_s, true),
         ] {

@@ -364,3 +364,43 @@ fn xte_sign_agrees_with_navmath_track() {
         assert!(d.time_ahead_s.abs() < 0.01 && d.distance_m > 0.0);
     }
 }
+
+/// The controller's fallbacks and dead reckoning, from control/status.
+#[test]
+fn controller_fallback_raises_track_control_and_dead_reckoning_raises_a_warning() {
+    use usv_msgs::usv::ControlStatus;
+    let mut sim = Sim::new(Params::default(), true);
+    sim.run(&[(50.0, Ev::Tick, &[Ex::State("track_control", Normal), Ex::State("dead_reckoning", Normal)])]);
+    let status = |mode: u8, reason: &str, source: u8| ControlStatus {
+        mode,
+        mode_reason: reason.into(),
+        position_source: source,
+        dead_reckoning_s: if source == ControlStatus::POSITION_DEAD_RECKONING { 12.0 } else { 0.0 },
+        ..ControlStatus::default()
+    };
+    let at = |eng: &mut Engine, t: f64, s: ControlStatus| {
+        eng.step(Input::ControlStatus(Box::new(s)), time(t));
+        eng.step(Input::Tick, time(t));
+    };
+    // A refused command is the operator's business, not an alarm.
+    at(
+        &mut sim.eng,
+        51.0,
+        status(ControlStatus::MODE_HEADING, "track refused: XTE 250 m exceeds 200 m", ControlStatus::POSITION_GNSS),
+    );
+    assert_eq!(sim.eng.alert("track_control").map_or(Normal, |a| a.state), Normal);
+    // Dead reckoning: a warning while it lasts.
+    at(&mut sim.eng, 52.0, status(ControlStatus::MODE_TRACK, "", ControlStatus::POSITION_DEAD_RECKONING));
+    let dr = sim.eng.alert("dead_reckoning").cloned().expect("dead_reckoning evaluated");
+    assert_eq!((dr.state, dr.priority), (ActiveUnacknowledged, Priority::Warning), "{dr:?}");
+    // Then the controller falls back to heading hold by itself: alarm.
+    let why = "position lost for more than 120 s of dead reckoning: heading hold on 12.0°";
+    at(&mut sim.eng, 53.0, status(ControlStatus::MODE_HEADING, why, ControlStatus::POSITION_NONE));
+    let tc = sim.eng.alert("track_control").cloned().expect("track_control evaluated");
+    assert_eq!((tc.state, tc.priority), (ActiveUnacknowledged, Priority::Alarm), "{tc:?}");
+    assert!(tc.text.contains("heading hold"), "{}", tc.text);
+    assert_eq!(sim.eng.alert("dead_reckoning").map(|a| a.state), Some(RectifiedUnacknowledged));
+    // A silent controller is not judged: after 5 s the alarm rectifies.
+    sim.eng.step(Input::Tick, time(60.0));
+    assert_eq!(sim.eng.alert("track_control").map(|a| a.state), Some(RectifiedUnacknowledged));
+}

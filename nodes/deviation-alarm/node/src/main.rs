@@ -93,6 +93,8 @@ fn kind_code(k: AlertKind) -> u8 {
         AlertKind::HeadingLost => m::Alert::KIND_HEADING_LOST,
         AlertKind::LogLost => m::Alert::KIND_LOG_LOST,
         AlertKind::StalePlan => m::Alert::KIND_STALE_PLAN,
+        AlertKind::TrackControl => m::Alert::KIND_TRACK_CONTROL,
+        AlertKind::DeadReckoning => m::Alert::KIND_DEAD_RECKONING,
     }
 }
 
@@ -171,6 +173,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
         topics::NAV_CG.info(),
         topics::SENSORS_HEALTH.info(),
         topics::SHORE_ALARM_ACK.info(),
+        topics::CONTROL_STATUS.info(),
     ];
     let publishes = [topics::ALARMS_STATE.info(), topics::ALARMS_DEVIATION.info(), topics::DIAGNOSTICS.info()];
     if usv_node::answer_info_flags::<NodeParams>(common, NODE_NAME, &subscribes, &publishes) {
@@ -184,6 +187,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
     let cgs = node.subscription(&topics::NAV_CG)?;
     let health = node.subscription(&topics::SENSORS_HEALTH)?;
     let acks = node.subscription(&topics::SHORE_ALARM_ACK)?;
+    let controls = node.subscription(&topics::CONTROL_STATUS)?;
     let alerts_pub = node.publisher(&topics::ALARMS_STATE)?;
     let deviation_pub = node.publisher(&topics::ALARMS_DEVIATION)?;
     let diagnostics = DiagnosticsPublisher::new(&mut node)?;
@@ -201,6 +205,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
             let mut cgs = cgs.stream().fuse();
             let mut health = health.stream().fuse();
             let mut acks = acks.stream().fuse();
+            let mut controls = controls.stream().fuse();
             let mut tick = StreamExt::fuse(smol::Timer::interval(tick_period));
             let mut diag = StreamExt::fuse(smol::Timer::interval(diag_period));
             let mut stop = Box::pin(usv_node::shutdown::signal().fuse());
@@ -213,6 +218,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
                     }),
                     c = cgs.next() => c.map(|c| Input::Cg(Box::new(c))),
                     h = health.next() => h.map(Input::SensorHealth),
+                    c = controls.next() => c.map(|c| Input::ControlStatus(Box::new(c))),
                     a = acks.next() => a.map(|a: AlarmAck| {
                         tracing::info!(alert = %a.alert_id, by = %a.by, action = a.action, "operator action");
                         if a.action == AlarmAck::ACTION_SILENCE {
@@ -266,7 +272,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
                 }
             }
         }
-        drop((plans, cgs, health, acks, alerts_pub, deviation_pub, diagnostics));
+        drop((plans, cgs, health, acks, controls, alerts_pub, deviation_pub, diagnostics));
         usv_node::dds::leave(node, spin_task).await;
     }));
     Ok(())
