@@ -8,7 +8,8 @@
 //!   speed-scaled; surge with a first-order response and a speed loss in turns;
 //!   turn drift and wind leeway (Matusevich). Reference ship:
 //!   [`ShipParams::mariner`] (Fossen's MSS Mariner); any ship by
-//!   [`ShipParams::from_nomoto`].
+//!   [`ShipParams::from_nomoto`], or fitted to a turning table by
+//!   [`ShipParams::from_turning_rows`].
 //! - [`servo`]: steering gear with hard-over and rate limit (exact in closed form).
 //! - [`environment`]: current and wind as constants, steps in time, or fields
 //!   of time and position.
@@ -42,7 +43,7 @@ pub use environment::{Current, Environment, SetDrift, TrueWind, Wind};
 pub use manoeuvres::{ImoCriterion, ManoeuvreError, ManoeuvreOptions, TurningCircle, ZigZag, turning_circle, zigzag};
 pub use sensors::{GnssReading, NoiseSigmas, SensorConfig, SensorReadings, Sensors};
 pub use servo::RudderParams;
-pub use ship::{LeewayParams, NomotoParams, ShipParams, SurgeParams};
+pub use ship::{LeewayParams, NomotoParams, ShipParams, SteadyTurn, SurgeParams, TurnSpeedLoss, TurningRow};
 pub use vessel::{InitialState, Inputs, Vessel, VesselState};
 
 /// A parameter (of the ship, the start, the sensors or a manoeuvre) is out of range.

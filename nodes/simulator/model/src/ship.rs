@@ -161,6 +161,39 @@ impl LeewayParams {
     }
 }
 
+/// One row of a turning table at the reference speed: the steady rate of
+/// turn under a constant rudder and the two Nomoto time constants (seed 003's
+/// aω, T1, T2; the planner's `TurnModel`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurningRow {
+    /// Rudder angle \[rad\], > 0.
+    pub rudder_rad: f64,
+    /// Steady rate of turn aω \[rad/s\], > 0.
+    pub steady_rate_radps: f64,
+    /// T1 \[s\], > 0.
+    pub t1_s: f64,
+    /// T2 \[s\], ≥ 0.
+    pub t2_s: f64,
+}
+
+/// A steady turn: rudder angle \[rad\] and steady rate of turn \[rad/s\] at
+/// the reference speed, both > 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyTurn {
+    pub rudder_rad: f64,
+    pub steady_rate_radps: f64,
+}
+
+/// The speed kept in a steady turn: at `rudder_rad`, turning at
+/// `steady_rate_radps`, the ship keeps `speed_ratio` (in (0, 1]) of its
+/// speed (seed 001 eq. 2 in the planner).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnSpeedLoss {
+    pub rudder_rad: f64,
+    pub steady_rate_radps: f64,
+    pub speed_ratio: f64,
+}
+
 /// Everything that makes one simulated ship.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShipParams {
@@ -307,6 +340,70 @@ impl ShipParams {
             turn_drift: 0.0,
             leeway: LeewayParams::default(),
         }
+    }
+
+    /// A ship fitted to two rows of a turning table and the speed kept in a
+    /// steady turn — what a manoeuvring booklet or the planner's ship file
+    /// gives (`vessel-sim` builds its ship from a planner ship file this way,
+    /// and the track controller's closed-loop tests use the same fit):
+    ///
+    /// - K and Norrbin's α from the two steady rates: r + α·r³ = K·δ at both
+    ///   rows, so α = (r_b·δ_a − r_a·δ_b)/(r_a³·δ_b − r_b³·δ_a) and
+    ///   K = (r_a + α·r_a³)/δ_a. A table that is linear or convex in δ (α ≤ 0)
+    ///   gives α = 0 and K from the small row: the cubic can only flatten
+    ///   the r–δ curve;
+    /// - T1, T2 from the small row, T3 = 0 (the planner's two-pole model);
+    /// - the turn speed loss c so that a steady turn at `speed.steady_rate_radps`
+    ///   keeps `speed.speed_ratio`·U0 (c = (U0 − U_ss)/(Tu·L·r²), with the rate
+    ///   of the table's row, not the fitted model's);
+    /// - the rest as [`ShipParams::from_nomoto`]: speed-scaled, default
+    ///   rudder (35°, 2.33°/s), Tu = 4.6·L/U0, no turn drift, no leeway.
+    ///
+    /// All rates and time constants are at the reference speed `speed_mps`.
+    /// Refused (naming the value) when a rate, angle or time constant is not
+    /// positive and finite, the large row is not at more rudder than the
+    /// small one, or the speed ratio is not in (0, 1]; the result is
+    /// validated as [`crate::Vessel::new`] would.
+    pub fn from_turning_rows(
+        length_m: f64,
+        speed_mps: f64,
+        small: TurningRow,
+        large: SteadyTurn,
+        speed: TurnSpeedLoss,
+    ) -> Result<ShipParams, ParamError> {
+        let positive = |name: &'static str, v: f64| ParamError::check(name, v, v.is_finite() && v > 0.0, "> 0");
+        positive("small row rudder_rad", small.rudder_rad)?;
+        positive("small row steady_rate_radps", small.steady_rate_radps)?;
+        positive("small row t1_s", small.t1_s)?;
+        ParamError::check("small row t2_s", small.t2_s, small.t2_s.is_finite() && small.t2_s >= 0.0, "≥ 0")?;
+        ParamError::check(
+            "large row rudder_rad",
+            large.rudder_rad,
+            large.rudder_rad.is_finite() && large.rudder_rad > small.rudder_rad,
+            "> the small row's rudder",
+        )?;
+        positive("large row steady_rate_radps", large.steady_rate_radps)?;
+        positive("speed loss rudder_rad", speed.rudder_rad)?;
+        positive("speed loss steady_rate_radps", speed.steady_rate_radps)?;
+        ParamError::check(
+            "speed loss speed_ratio",
+            speed.speed_ratio,
+            speed.speed_ratio > 0.0 && speed.speed_ratio <= 1.0,
+            "(0, 1]",
+        )?;
+        let (da, ra) = (small.rudder_rad, small.steady_rate_radps);
+        let (db, rb) = (large.rudder_rad, large.steady_rate_radps);
+        // r + α·r³ = K·δ at both rows; multiplied out by δa·δb.
+        let alpha = ((rb * da - ra * db) / (ra.powi(3) * db - rb.powi(3) * da)).max(0.0);
+        let alpha = if alpha.is_finite() { alpha } else { 0.0 };
+        let k = (ra + alpha * ra.powi(3)) / da;
+        let mut p = ShipParams::from_nomoto(length_m, speed_mps, k, small.t1_s, small.t2_s, 0.0);
+        p.nomoto.norrbin_alpha_s2 = alpha;
+        let u_ss = speed_mps * speed.speed_ratio;
+        p.surge.turn_loss = p.turn_loss_for(speed_mps, u_ss, speed.steady_rate_radps);
+        p.name = "Nomoto ship fitted to turning rows".to_owned();
+        p.validate()?;
+        Ok(p)
     }
 
     /// Sets Norrbin's α so that `rudder_rad` gives the steady rate of turn
@@ -456,6 +553,61 @@ mod tests {
         assert_eq!(l.leeway_rad(0.0, 10.0, 5.0), 0.0);
         assert_eq!(l.leeway_rad(port, 10.0, 0.1), 0.0);
         assert_eq!(l.leeway_rad(port, 100.0, 5.0), l.max_rad);
+    }
+
+    #[test]
+    fn turning_rows_fit_reproduces_both_rows_and_the_speed_loss() {
+        let (d5, d15, d10) = (5f64.to_radians(), 15f64.to_radians(), 10f64.to_radians());
+        let (r5, r15, r10) = (0.357f64.to_radians(), 0.9082f64.to_radians(), 0.6435f64.to_radians());
+        let u0 = 8.18;
+        let p = ShipParams::from_turning_rows(
+            183.0,
+            u0,
+            TurningRow { rudder_rad: d5, steady_rate_radps: r5, t1_s: 30.8, t2_s: 6.2 },
+            SteadyTurn { rudder_rad: d15, steady_rate_radps: r15 },
+            TurnSpeedLoss { rudder_rad: d10, steady_rate_radps: r10, speed_ratio: 0.8 },
+        );
+        let p = match p {
+            Ok(p) => p,
+            Err(e) => panic!("{e}"),
+        };
+        assert!((p.nomoto.steady_rate_radps(d5) - r5).abs() < 1e-12);
+        assert!((p.nomoto.steady_rate_radps(d15) - r15).abs() < 1e-12);
+        assert!(p.nomoto.norrbin_alpha_s2 > 0.0);
+        assert_eq!((p.nomoto.t1_s, p.nomoto.t2_s, p.nomoto.t3_s), (30.8, 6.2, 0.0));
+        // Steady surge balance at the loss row: (U0 − U)/Tu = c·L·r².
+        let u = 0.8 * u0;
+        let balance = (u0 - u) / p.surge.time_constant_s - p.surge.turn_loss * p.length_m * r10 * r10;
+        assert!(balance.abs() < 1e-12);
+        // A linear table gives α = 0 and K = r/δ.
+        let lin = ShipParams::from_turning_rows(
+            100.0,
+            5.0,
+            TurningRow { rudder_rad: d5, steady_rate_radps: 0.01, t1_s: 20.0, t2_s: 0.0 },
+            SteadyTurn { rudder_rad: d15, steady_rate_radps: 0.03 },
+            TurnSpeedLoss { rudder_rad: d10, steady_rate_radps: 0.02, speed_ratio: 1.0 },
+        );
+        let lin = lin.unwrap_or_else(|e| panic!("{e}"));
+        assert!(lin.nomoto.norrbin_alpha_s2.abs() < 1e-9, "{}", lin.nomoto.norrbin_alpha_s2);
+        assert!((lin.nomoto.k_per_s - 0.01 / d5).abs() < 1e-9);
+        assert_eq!(lin.surge.turn_loss, 0.0);
+        // Nonsense is refused.
+        let bad = ShipParams::from_turning_rows(
+            100.0,
+            5.0,
+            TurningRow { rudder_rad: d15, steady_rate_radps: 0.01, t1_s: 20.0, t2_s: 0.0 },
+            SteadyTurn { rudder_rad: d5, steady_rate_radps: 0.03 },
+            TurnSpeedLoss { rudder_rad: d10, steady_rate_radps: 0.02, speed_ratio: 1.0 },
+        );
+        assert!(bad.is_err());
+        let bad = ShipParams::from_turning_rows(
+            100.0,
+            5.0,
+            TurningRow { rudder_rad: d5, steady_rate_radps: f64::NAN, t1_s: 20.0, t2_s: 0.0 },
+            SteadyTurn { rudder_rad: d15, steady_rate_radps: 0.03 },
+            TurnSpeedLoss { rudder_rad: d10, steady_rate_radps: 0.02, speed_ratio: 1.0 },
+        );
+        assert!(bad.is_err());
     }
 
     #[test]

@@ -42,21 +42,22 @@ const LENGTH: f64 = 183.0;
 fn sim_ship() -> ShipParams {
     let ship = example_ship();
     let at = ship.at_draught(10.0).expect("draught");
-    let (d5, d15) = (5f64.to_radians(), 15f64.to_radians());
+    let (d5, d10, d15) = (5f64.to_radians(), 10f64.to_radians(), 15f64.to_radians());
     let m5 = at.turn_model(d5, SPEED).expect("5° row");
     let m15 = at.turn_model(d15, SPEED).expect("15° row");
-    let (r5, r15) = (m5.a_omega_rad_s, m15.a_omega_rad_s);
-    // r + α·r³ = K·δ at 5° and 15°.
-    let alpha = (3.0 * r5 - r15) / (r15.powi(3) - 3.0 * r5.powi(3));
-    let k = (r5 + alpha * r5.powi(3)) / d5;
-    let mut p = ShipParams::from_nomoto(LENGTH, SPEED, k, m5.t1_s, m5.t2_s, 0.0);
-    p.nomoto.norrbin_alpha_s2 = alpha;
-    // The speed loss in the turn the planner assumes (steady speed ratio at
-    // 10°): U̇ = (U0 − U)/Tu − c·L·r² gives c = (U0 − U_ss)/(Tu·L·r²).
-    let d10 = 10f64.to_radians();
     let r10 = at.turn_model(d10, SPEED).expect("10° row").a_omega_rad_s;
-    let u_ss = SPEED * at.steady_speed_ratio(d10);
-    p.surge.turn_loss = (SPEED - u_ss) / (p.surge.time_constant_s * LENGTH * r10 * r10);
+    // K and α from r + α·r³ = K·δ at 5° and 15°, T1/T2 from 5°, T3 = 0, and
+    // the speed loss in the turn the planner assumes (steady speed ratio at
+    // 10°): the fit vessel-sim uses for a planner ship file.
+    use vessel_sim_model::{SteadyTurn, TurnSpeedLoss, TurningRow};
+    let mut p = ShipParams::from_turning_rows(
+        LENGTH,
+        SPEED,
+        TurningRow { rudder_rad: d5, steady_rate_radps: m5.a_omega_rad_s, t1_s: m5.t1_s, t2_s: m5.t2_s },
+        SteadyTurn { rudder_rad: d15, steady_rate_radps: m15.a_omega_rad_s },
+        TurnSpeedLoss { rudder_rad: d10, steady_rate_radps: r10, speed_ratio: at.steady_speed_ratio(d10) },
+    )
+    .expect("turning rows fit");
     p.name = "example 2100 TEU (Nomoto fitted to the ship file)".into();
     p
 }

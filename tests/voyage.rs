@@ -1,0 +1,183 @@
+//! A closed-loop voyage through the whole graph, every part its own process on
+//! loopback DDS: vessel-sim (the example container ship in a 0.8 kn cross
+//! current, GNSS dropout for 20 s) → sensor bridge → CG reducer → drift
+//! estimator → planner → track controller → deviation alarm, with
+//! vessel-bag recording every topic. Track control is engaged from shore with
+//! usv-command. Real time, about 100 s.
+//!
+//! Must hold: track control engaged and kept (dead reckoning through the
+//! dropout, no fallback); the CG within the route's 50 m limit all the way;
+//! the rudder orders finite, within their limits and rate; position lost and
+//! dead reckoning alerts raised during the dropout and rectified after it;
+//! no track_control alarm; and the bag holds the voyage (info counts).
+
+use std::time::{Duration, Instant};
+use usv_msgs::topics;
+use usv_msgs::usv::{Alert, AlertList, ControlStatus, RudderOrder};
+use usv_nav_tests::*;
+use usv_navmath::rhumb::rhumb_direct;
+use usv_navmath::{Ellipsoid, GeoPoint};
+
+fn dm(deg: f64, pos: char, neg: char) -> String {
+    let h = if deg >= 0.0 { pos } else { neg };
+    let a = deg.abs();
+    format!("{} {:06.3} {h}", a.trunc(), (a - a.trunc()) * 60.0)
+}
+
+fn active(lists: &[AlertList], id: &str) -> bool {
+    lists.last().is_some_and(|l| {
+        l.alerts
+            .iter()
+            .any(|a| a.id == id && a.state != Alert::STATE_NORMAL && a.state != Alert::STATE_RECTIFIED_UNACKNOWLEDGED)
+    })
+}
+
+fn ever(lists: &[AlertList], id: &str) -> bool {
+    lists.iter().any(|l| l.alerts.iter().any(|a| a.id == id && a.state != Alert::STATE_NORMAL))
+}
+
+#[test]
+fn a_voyage_in_a_cross_current_with_a_gnss_dropout_stays_on_track() {
+    let dir = test_dir("voyage");
+    let domain = unique_domain();
+    let ell = Ellipsoid::WGS84;
+    let ship_file = repo_root().join("nodes/planner/engine/ships/example_container_2100teu.yaml");
+
+    // A 6 km leg to the north-east and on; 12 kn; 50 m limits.
+    let wp1 = GeoPoint::from_degrees(46.30, 30.90, 0.0);
+    let wp2 = rhumb_direct(&ell, &wp1, 45f64.to_radians(), 6_000.0).expect("wp2");
+    let wp3 = rhumb_direct(&ell, &wp2, 90f64.to_radians(), 6_000.0).expect("wp3");
+    let route = dir.join("route.csv");
+    let row = |id: u32, p: &GeoPoint, kn: f64| {
+        format!("{id},{},{},{kn},50\n", dm(p.lat_rad.to_degrees(), 'N', 'S'), dm(p.lon_rad.to_degrees(), 'E', 'W'))
+    };
+    std::fs::write(
+        &route,
+        format!("id,lat,lon,speed_kn,deviation_m\n{}{}{}", row(1, &wp1, 12.0), row(2, &wp2, 12.0), row(3, &wp3, 8.0)),
+    )
+    .expect("route");
+    std::fs::write(
+        dir.join("planner.yaml"),
+        format!(
+            "planner:\n  ros__parameters:\n    ship_file: {}\n    route_file: {}\n    draught_m: 10.0\n    plan_id: voyage\n",
+            ship_file.display(),
+            route.display()
+        ),
+    )
+    .expect("planner params");
+    let port = free_udp_port();
+    // Current setting 315° across the 045° leg (to port), from the start.
+    std::fs::write(
+        dir.join("scenario.yaml"),
+        format!(
+            "ship_file: {}\ndraught_m: 10.0\nroute_file: {}\nstart: {{ speed_kn: 12.0 }}\n\
+             current: {{ set_deg: 315.0, drift_kn: 0.8 }}\n\
+             faults:\n  - {{ at_s: 45, duration_s: 20, kind: gnss_dropout }}\n\
+             steering: rudder_order\nduration_s: 300\nseed: 3\noutput: udp://127.0.0.1:{port}\n",
+            ship_file.display(),
+            route.display()
+        ),
+    )
+    .expect("scenario");
+
+    let statuses = Listener::start(topics::CONTROL_STATUS, domain, "/usv");
+    let rudders = Listener::start(topics::CONTROL_RUDDER_ORDER, domain, "/usv");
+    let alerts = Listener::start(topics::ALARMS_STATE, domain, "/usv");
+    let plans = Listener::start(topics::PLAN_TRAJECTORY, domain, "/usv");
+    let bag_dir = dir.join("bag");
+    let bag = bag_dir.to_str().unwrap_or_default().to_owned();
+    let mut recorder = NodeProcess::start("vessel-bag", &["record", "--output", &bag], domain, &dir);
+    let pp = dir.join("planner.yaml").to_str().unwrap_or_default().to_owned();
+    let input = format!("udp://127.0.0.1:{port}");
+    let mut nodes = vec![
+        NodeProcess::start("planner", &["--params-file", &pp], domain, &dir),
+        NodeProcess::start("track-controller", &[], domain, &dir),
+        NodeProcess::start("deviation-alarm", &[], domain, &dir),
+        NodeProcess::start("drift-estimator", &[], domain, &dir),
+        NodeProcess::start("cg-reducer", &[], domain, &dir),
+        NodeProcess::start("sensor-bridge", &["--input", &input], domain, &dir),
+    ];
+    plans.wait_for(Duration::from_secs(30), |p| !p.is_empty());
+    let scenario = dir.join("scenario.yaml").to_str().unwrap_or_default().to_owned();
+    let mut sim = NodeProcess::start("vessel-sim", &["--scenario", &scenario], domain, &dir);
+    let started = Instant::now();
+
+    // Engage from shore; the approach checks refuse until the position is fresh.
+    let mut engaged = false;
+    while !engaged && started.elapsed() < Duration::from_secs(30) {
+        let (status, out, _) = run_to_exit(
+            "usv-command",
+            &["--post", "voyage test", "--timeout", "5", "track"],
+            &[("ROS_DOMAIN_ID", domain.to_string().as_str())],
+            Duration::from_secs(20),
+        );
+        engaged = status.and_then(|s| s.code()) == Some(0);
+        if !engaged {
+            eprintln!("not yet: {out}");
+            std::thread::sleep(Duration::from_secs(1));
+        }
+    }
+    assert!(engaged, "track control never engaged: {:?}", statuses.snapshot().last());
+    let engaged_at = started.elapsed().as_secs_f64();
+
+    // Sail past the dropout (45–65 s of sim time) and 30 s beyond.
+    let until = Duration::from_secs(100);
+    let mut worst_xte: f64 = 0.0;
+    let mut saw_dr = false;
+    while started.elapsed() < until {
+        std::thread::sleep(Duration::from_millis(500));
+        if let Some(s) = statuses.snapshot().last() {
+            assert_eq!(s.mode, ControlStatus::MODE_TRACK, "left track control at {:?}: {s:?}", started.elapsed());
+            if s.track_valid {
+                worst_xte = worst_xte.max(s.xte_m.abs());
+            }
+            saw_dr |= s.position_source == ControlStatus::POSITION_DEAD_RECKONING;
+        }
+        assert!(sim.alive(), "vessel-sim died:\n{}", sim.log_text());
+    }
+    let lists = alerts.snapshot();
+    let last = statuses.snapshot().last().cloned().expect("status");
+    println!(
+        "voyage: engaged {engaged_at:.0} s after the start, worst |XTE| {worst_xte:.1} m, final XTE {:+.1} m, \
+         drift correction {:+.2}°, feed-forward {:+.2}°",
+        last.xte_m,
+        last.drift_correction_rad.to_degrees(),
+        last.feed_forward_rad.to_degrees()
+    );
+    assert!(worst_xte < 50.0, "the CG left the 50 m corridor: {worst_xte:.1} m");
+    assert!(saw_dr, "no dead reckoning reported during the GNSS dropout");
+    assert_eq!(last.position_source, ControlStatus::POSITION_GNSS, "GNSS not regained: {last:?}");
+    assert!(ever(&lists, "position_lost") && ever(&lists, "dead_reckoning"), "dropout alerts missing");
+    assert!(!active(&lists, "position_lost") && !active(&lists, "dead_reckoning"), "dropout alerts not rectified");
+    assert!(!ever(&lists, "track_control"), "the controller fell back: {:?}", lists.last());
+    let orders: Vec<RudderOrder> = rudders.snapshot();
+    assert!(orders.len() > 300, "{} rudder orders", orders.len());
+    for w in orders.windows(2) {
+        let o = &w[1];
+        assert!(o.rudder_rad.is_finite() && o.rudder_rad.abs() <= o.rudder_limit_rad + 1e-9, "{o:?}");
+        let dt = o.header.stamp.seconds_since(w[0].header.stamp).max(0.0);
+        assert!((o.rudder_rad - w[0].rudder_rad).abs() <= o.rudder_rate_limit_radps * (dt + 0.05) + 1e-9, "{w:?}");
+    }
+
+    // The bag holds the voyage.
+    sim.stop(Duration::from_secs(5));
+    recorder.stop(Duration::from_secs(10));
+    let (status, info, err) = run_to_exit("vessel-bag", &["info", &bag], &[], Duration::from_secs(20));
+    assert_eq!(status.and_then(|s| s.code()), Some(0), "vessel-bag info: {info}{err}");
+    for topic in
+        ["/usv/nav/cg", "/usv/control/rudder_order", "/usv/control/status", "/usv/alarms/state", "/usv/sensors/nmea"]
+    {
+        let key = format!("Topic: {topic} |");
+        let line = info.lines().find(|l| l.contains(&key)).unwrap_or_else(|| panic!("{topic} not in the bag:\n{info}"));
+        let count: u64 = line
+            .split("Count: ")
+            .nth(1)
+            .and_then(|r| r.split(|c: char| !c.is_ascii_digit()).next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or(0);
+        assert!(count > 0, "{topic} empty in the bag: {line}");
+    }
+    for n in &mut nodes {
+        assert!(n.alive(), "a node died:\n{}", n.log_text());
+    }
+}
