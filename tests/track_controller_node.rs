@@ -21,12 +21,6 @@ use usv_navmath::{Ellipsoid, GeoPoint};
 const KN: f64 = 1852.0 / 3600.0;
 const OFFSET_M: f64 = 40.0;
 
-fn dm(deg: f64, pos: char, neg: char) -> String {
-    let h = if deg >= 0.0 { pos } else { neg };
-    let a = deg.abs();
-    format!("{} {:06.3} {h}", a.trunc(), (a - a.trunc()) * 60.0)
-}
-
 fn nmea_lat(lat_deg: f64) -> String {
     let a = lat_deg.abs();
     format!("{:02}{:08.5},{}", a.trunc(), (a - a.trunc()) * 60.0, if lat_deg >= 0.0 { 'N' } else { 'S' })
@@ -52,29 +46,15 @@ fn five_nodes_close_the_loop_around_the_plan_with_orders_and_alerts() {
     let domain = unique_domain();
     let ell = Ellipsoid::WGS84;
 
-    // Route: 12 km north, then 60° to starboard (slowing to 8 kn for the braking at the end); 30 m limits (the XTE alarm at 40 m off).
-    let wp1 = GeoPoint::from_degrees(46.30, 30.90, 0.0);
-    let wp2 = rhumb_direct(&ell, &wp1, 0.0, 12_000.0).expect("wp2");
-    let wp3 = rhumb_direct(&ell, &wp2, 60f64.to_radians(), 12_000.0).expect("wp3");
-    let route = dir.join("route.csv");
-    let row = |id: u32, p: &GeoPoint, kn: f64| {
-        format!("{id},{},{},{kn},30\n", dm(p.lat_rad.to_degrees(), 'N', 'S'), dm(p.lon_rad.to_degrees(), 'E', 'W'))
-    };
-    std::fs::write(
-        &route,
-        format!("id,lat,lon,speed_kn,deviation_m\n{}{}{}", row(1, &wp1, 15.5), row(2, &wp2, 15.5), row(3, &wp3, 8.0)),
-    )
-    .expect("route");
-    let planner_params = dir.join("planner.yaml");
-    std::fs::write(
-        &planner_params,
-        format!(
-            "planner:\n  ros__parameters:\n    ship_file: {}\n    route_file: {}\n    draught_m: 10.0\n    plan_id: north-then-60\n",
-            repo_root().join("nodes/planner/engine/ships/example_container_2100teu.yaml").display(),
-            route.display()
-        ),
-    )
-    .expect("planner params");
+    // Route: 12 km north, then 60° to starboard (slowing to 8 kn for the
+    // braking at the end); 30 m limits (the XTE alarm at 40 m off).
+    let (_, planner_params, _) = write_route_and_planner(
+        &dir,
+        GeoPoint::from_degrees(46.30, 30.90, 0.0),
+        &[(0.0, 12_000.0, 15.5), (60.0, 12_000.0, 8.0)],
+        30.0,
+        "north-then-60",
+    );
 
     let plans = Listener::start(topics::PLAN_TRAJECTORY, domain, "/usv");
     let statuses = Listener::start(topics::CONTROL_STATUS, domain, "/usv");

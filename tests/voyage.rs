@@ -15,14 +15,7 @@ use std::time::{Duration, Instant};
 use usv_msgs::topics;
 use usv_msgs::usv::{Alert, AlertList, ControlStatus, RudderOrder};
 use usv_nav_tests::*;
-use usv_navmath::rhumb::rhumb_direct;
-use usv_navmath::{Ellipsoid, GeoPoint};
-
-fn dm(deg: f64, pos: char, neg: char) -> String {
-    let h = if deg >= 0.0 { pos } else { neg };
-    let a = deg.abs();
-    format!("{} {:06.3} {h}", a.trunc(), (a - a.trunc()) * 60.0)
-}
+use usv_navmath::GeoPoint;
 
 fn active(lists: &[AlertList], id: &str) -> bool {
     lists.last().is_some_and(|l| {
@@ -40,31 +33,12 @@ fn ever(lists: &[AlertList], id: &str) -> bool {
 fn a_voyage_in_a_cross_current_with_a_gnss_dropout_stays_on_track() {
     let dir = test_dir("voyage");
     let domain = unique_domain();
-    let ell = Ellipsoid::WGS84;
-    let ship_file = repo_root().join("nodes/planner/engine/ships/example_container_2100teu.yaml");
+    let ship_file = example_ship_file();
 
-    // A 6 km leg to the north-east and on; 12 kn; 50 m limits.
-    let wp1 = GeoPoint::from_degrees(46.30, 30.90, 0.0);
-    let wp2 = rhumb_direct(&ell, &wp1, 45f64.to_radians(), 6_000.0).expect("wp2");
-    let wp3 = rhumb_direct(&ell, &wp2, 90f64.to_radians(), 6_000.0).expect("wp3");
-    let route = dir.join("route.csv");
-    let row = |id: u32, p: &GeoPoint, kn: f64| {
-        format!("{id},{},{},{kn},50\n", dm(p.lat_rad.to_degrees(), 'N', 'S'), dm(p.lon_rad.to_degrees(), 'E', 'W'))
-    };
-    std::fs::write(
-        &route,
-        format!("id,lat,lon,speed_kn,deviation_m\n{}{}{}", row(1, &wp1, 12.0), row(2, &wp2, 12.0), row(3, &wp3, 8.0)),
-    )
-    .expect("route");
-    std::fs::write(
-        dir.join("planner.yaml"),
-        format!(
-            "planner:\n  ros__parameters:\n    ship_file: {}\n    route_file: {}\n    draught_m: 10.0\n    plan_id: voyage\n",
-            ship_file.display(),
-            route.display()
-        ),
-    )
-    .expect("planner params");
+    // A 6 km leg to the north-east and on; 12 kn (8 kn on the last leg, for the braking); 50 m limits.
+    let start = GeoPoint::from_degrees(46.30, 30.90, 0.0);
+    let (route, planner_params, _) =
+        write_route_and_planner(&dir, start, &[(45.0, 6_000.0, 12.0), (90.0, 6_000.0, 8.0)], 50.0, "voyage");
     let port = free_udp_port();
     // Current setting 315° across the 045° leg (to port), from the start.
     std::fs::write(
@@ -87,11 +61,14 @@ fn a_voyage_in_a_cross_current_with_a_gnss_dropout_stays_on_track() {
     let bag_dir = dir.join("bag");
     let bag = bag_dir.to_str().unwrap_or_default().to_owned();
     let mut recorder = NodeProcess::start("vessel-bag", &["record", "--output", &bag], domain, &dir);
-    let pp = dir.join("planner.yaml").to_str().unwrap_or_default().to_owned();
+    let pp = planner_params.to_str().unwrap_or_default().to_owned();
+    let controller_params =
+        repo_root().join("launch-scripts/params/default/track_controller.yaml").to_str().unwrap_or_default().to_owned();
     let input = format!("udp://127.0.0.1:{port}");
     let mut nodes = vec![
         NodeProcess::start("planner", &["--params-file", &pp], domain, &dir),
-        NodeProcess::start("track-controller", &[], domain, &dir),
+        // Tuned for the example ship, as the demo runs it.
+        NodeProcess::start("track-controller", &["--params-file", &controller_params], domain, &dir),
         NodeProcess::start("deviation-alarm", &[], domain, &dir),
         NodeProcess::start("drift-estimator", &[], domain, &dir),
         NodeProcess::start("cg-reducer", &[], domain, &dir),

@@ -534,3 +534,62 @@ impl<M: usv_msgs::RosMessage> Drop for TestPublisher<M> {
         }
     }
 }
+
+// ---------------------------------------------------------------------------
+// Routes and planner parameters for the closed-loop tests.
+
+/// The planner's example ship file.
+pub fn example_ship_file() -> PathBuf {
+    repo_root().join("nodes/planner/engine/ships/example_container_2100teu.yaml")
+}
+
+/// Degrees and decimal minutes as the route CSV writes them ("46 18.000 N").
+fn csv_dm(deg: f64, pos: char, neg: char) -> String {
+    let h = if deg >= 0.0 { pos } else { neg };
+    let a = deg.abs();
+    format!("{} {:06.3} {h}", a.trunc(), (a - a.trunc()) * 60.0)
+}
+
+/// Writes `<dir>/route.csv` from `start` by legs of (course [deg], length
+/// [m], speed [kn]) with the same XTE limit on every leg, and
+/// `<dir>/planner.yaml` planning it for the example ship at 10 m draught
+/// under `plan_id`. Returns (route file, planner parameter file) and the
+/// waypoints.
+pub fn write_route_and_planner(
+    dir: &Path,
+    start: usv_navmath::GeoPoint,
+    legs: &[(f64, f64, f64)],
+    xtd_m: f64,
+    plan_id: &str,
+) -> (PathBuf, PathBuf, Vec<usv_navmath::GeoPoint>) {
+    let ell = usv_navmath::Ellipsoid::WGS84;
+    let mut waypoints = vec![start];
+    let mut text = String::from("id,lat,lon,speed_kn,deviation_m\n");
+    let row = |id: usize, p: &usv_navmath::GeoPoint, kn: f64| {
+        format!(
+            "{id},{},{},{kn},{xtd_m}\n",
+            csv_dm(p.lat_rad.to_degrees(), 'N', 'S'),
+            csv_dm(p.lon_rad.to_degrees(), 'E', 'W')
+        )
+    };
+    text.push_str(&row(1, &start, legs.first().map_or(0.0, |l| l.2)));
+    for (k, (course_deg, length_m, kn)) in legs.iter().enumerate() {
+        let from = waypoints[waypoints.len() - 1];
+        let p = usv_navmath::rhumb::rhumb_direct(&ell, &from, course_deg.to_radians(), *length_m).expect("leg");
+        text.push_str(&row(k + 2, &p, *kn));
+        waypoints.push(p);
+    }
+    let route = dir.join("route.csv");
+    std::fs::write(&route, text).expect("route file");
+    let params = dir.join("planner.yaml");
+    std::fs::write(
+        &params,
+        format!(
+            "planner:\n  ros__parameters:\n    ship_file: {}\n    route_file: {}\n    draught_m: 10.0\n    plan_id: {plan_id}\n",
+            example_ship_file().display(),
+            route.display()
+        ),
+    )
+    .expect("planner params");
+    (route, params, waypoints)
+}

@@ -11,7 +11,7 @@ track_controller:
     control_period_s: 0.2
     nomoto_gain_per_s: 0.056
     nomoto_time_constant_s: 47.7
-    heading_natural_frequency_radps: 0.08
+    heading_natural_frequency_radps: 0.06
     heading_damping_ratio: 0.9
     rudder_limit_rad: 0.349        # 20°
     observation_interval_s: 30.0   # seed 001 Δt_obs

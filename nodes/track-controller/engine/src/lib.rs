@@ -284,6 +284,9 @@ pub struct Engine {
     heading: Option<HeadingSample>,
     log: Option<LogSample>,
     drift: Option<DriftSample>,
+    /// The last estimate that was observable: what dead reckoning steers by
+    /// while the estimator, without fixes, reports the current unobservable.
+    last_observable_drift: Option<DriftSample>,
     rudder_feedback: Option<f64>,
     dr: Option<DeadReckoning>,
     /// Heading hold: where the order is slewing to.
@@ -304,6 +307,13 @@ pub struct Engine {
     seq_heading: u32,
     seq_rudder: u32,
     seq_status: u32,
+}
+
+/// An input that `ingest` refused becomes an [`Output::Rejected`] naming it.
+fn refuse_on_err(out: &mut Vec<Output>, what: impl FnOnce() -> String, ingest: Result<(), String>) {
+    if let Err(reason) = ingest {
+        out.push(Output::Rejected { what: what(), reason });
+    }
 }
 
 fn header(now: Time) -> Header {
@@ -329,6 +339,7 @@ impl Engine {
             heading: None,
             log: None,
             drift: None,
+            last_observable_drift: None,
             rudder_feedback: None,
             dr: None,
             heading_target_rad: 0.0,
@@ -369,24 +380,20 @@ impl Engine {
         match input {
             Input::Plan(t) => self.ingest_plan(&t, now, &mut out),
             Input::Cg(cg) => {
-                if let Err(reason) = self.ingest_cg(&cg, now) {
-                    out.push(Output::Rejected { what: format!("nav/cg seq {}", cg.seq), reason });
-                }
+                let r = self.ingest_cg(&cg, now);
+                refuse_on_err(&mut out, || format!("nav/cg seq {}", cg.seq), r);
             }
             Input::Heading(h) => {
-                if let Err(reason) = self.ingest_heading(&h, now) {
-                    out.push(Output::Rejected { what: format!("sensors/heading seq {}", h.seq), reason });
-                }
+                let r = self.ingest_heading(&h, now);
+                refuse_on_err(&mut out, || format!("sensors/heading seq {}", h.seq), r);
             }
             Input::WaterSpeed(w) => {
-                if let Err(reason) = self.ingest_log(&w, now) {
-                    out.push(Output::Rejected { what: format!("sensors/water_speed seq {}", w.seq), reason });
-                }
+                let r = self.ingest_log(&w, now);
+                refuse_on_err(&mut out, || format!("sensors/water_speed seq {}", w.seq), r);
             }
             Input::Drift(d) => {
-                if let Err(reason) = self.ingest_drift(&d, now) {
-                    out.push(Output::Rejected { what: format!("nav/drift seq {}", d.seq), reason });
-                }
+                let r = self.ingest_drift(&d, now);
+                refuse_on_err(&mut out, || format!("nav/drift seq {}", d.seq), r);
             }
             Input::Rudder(r) => {
                 let angle = if r.starboard_valid { r.starboard_rad } else { r.port_rad };
@@ -507,13 +514,17 @@ impl Engine {
         }
         let at = stamp_or(now, &d.header);
         self.check_stamp(at, now)?;
-        self.drift = Some(DriftSample {
+        let sample = DriftSample {
             north_mps: d.current_north_mps,
             east_mps: d.current_east_mps,
             leeway_rad: leeway,
             observable: d.observable,
             at,
-        });
+        };
+        if d.observable {
+            self.last_observable_drift = Some(sample);
+        }
+        self.drift = Some(sample);
         Ok(())
     }
 
@@ -559,7 +570,7 @@ impl Engine {
             let u = log.longitudinal_mps;
             let v = log.transverse_mps.unwrap_or(0.0);
             // "Last current": the estimate when the position was lost, if it was observable.
-            let (cn, ce) = self.drift.filter(|d| d.observable).map_or((0.0, 0.0), |d| (d.north_mps, d.east_mps));
+            let (cn, ce) = self.last_observable_drift.map_or((0.0, 0.0), |d| (d.north_mps, d.east_mps));
             let ned = Vector3::new((u * c - v * s + cn) * dt, (u * s + v * c + ce) * dt, 0.0);
             let mut p = offset_ned(&self.params.ellipsoid, &dr.pos, &ned);
             p.alt_m = 0.0;
@@ -844,12 +855,20 @@ impl Engine {
             .unwrap_or(self.params.min_speed_mps)
     }
 
-    /// The feed-forward heading correction ψ_ff − χ [rad], when nav/drift and the log are fresh.
-    fn feed_forward(&self, now: Time, course_rad: f64) -> Option<f64> {
+    /// The feed-forward heading correction ψ_ff − χ [rad], when nav/drift and
+    /// the log are fresh — or, on dead reckoning, from the last observable
+    /// current, the one the dead reckoning itself uses (the estimator has no
+    /// fix to go on then, and dropping the correction would turn the ship
+    /// with the current just when her position is least known).
+    fn feed_forward(&self, now: Time, course_rad: f64, dead_reckoning: bool) -> Option<f64> {
         if !self.params.use_drift_feed_forward {
             return None;
         }
-        let d = self.fresh(self.drift, |d| d.at, now, self.params.drift_timeout_s).filter(|d| d.observable)?;
+        let d = if dead_reckoning {
+            self.last_observable_drift?
+        } else {
+            self.fresh(self.drift, |d| d.at, now, self.params.drift_timeout_s).filter(|d| d.observable)?
+        };
         let log = self.log_now(now)?;
         let u = log.longitudinal_mps;
         if u < self.params.min_speed_mps {
@@ -887,7 +906,7 @@ impl Engine {
         let gnss = p.source == Source::Gnss;
         let cog =
             self.fix_now(now).and_then(|f| f.velocity).filter(|(_, sog)| *sog >= prm.min_speed_mps).map(|(c, _)| c);
-        let ff = self.feed_forward(now, ab.track.course_rad);
+        let ff = self.feed_forward(now, ab.track.course_rad, !gnss);
         let tr = &mut self.track;
         tr.along_hint_m = ab.along_m;
         tr.abeam = Some(ab);

@@ -318,3 +318,29 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn dead_reckoning_keeps_the_last_observable_current_for_the_position_and_the_feed_forward() {
+    let mut e = engaged(Params::default(), 0.0);
+    // 0.5 m/s setting east across the northbound leg, observable while the GNSS is there.
+    feed(&mut e, Input::Drift(Box::new(drift(time(100.0), 0.0, 0.5, 0.0))), 100.0);
+    let mut last = None;
+    for k in 1..=300 {
+        let t = 100.0 + 0.2 * f64::from(k);
+        let at = time(t);
+        feed(&mut e, Input::Heading(gyro(at, 0.0, 0.0)), t);
+        feed(&mut e, Input::WaterSpeed(log(at, SPEED, None)), t);
+        // Without fixes the estimator calls the current unobservable.
+        let mut blind = drift(at, 0.0, 0.5, 0.0);
+        blind.observable = false;
+        feed(&mut e, Input::Drift(Box::new(blind)), t);
+        if let Some(s) = feed(&mut e, Input::Tick, t).status {
+            last = Some(s);
+        }
+    }
+    let s = last.expect("status");
+    assert_eq!(s.position_source, ControlStatus::POSITION_DEAD_RECKONING);
+    // Heading 000 at 8 m/s plus 0.5 m/s east for dead_reckoning_s seconds.
+    assert_abs_diff_eq!(s.xte_m, 0.5 * s.dead_reckoning_s, epsilon = 0.5);
+    assert_abs_diff_eq!(s.feed_forward_rad, -(0.5f64 / SPEED).asin(), epsilon = 1e-3);
+}
