@@ -41,7 +41,15 @@ pub fn unique_domain() -> u16 {
     (base + NEXT.fetch_add(1, Ordering::Relaxed) * 7) % 200 + 20
 }
 
+/// The binary `name` of the build under test (`USV_BIN_DIR`, by default the
+/// debug build), or `name` itself when it is a path (a test that runs
+/// another build, e.g. the release one).
 pub fn bin_path(name: &str) -> PathBuf {
+    if name.contains('/') {
+        let p = PathBuf::from(name);
+        assert!(p.exists(), "{} not built", p.display());
+        return p;
+    }
     let dir = std::env::var_os("USV_BIN_DIR").map(PathBuf::from).unwrap_or_else(|| repo_root().join("target/debug"));
     let p = dir.join(name);
     assert!(p.exists(), "{} not built: run `cargo build --workspace` (launch-scripts/test-all.sh does)", p.display());
@@ -73,7 +81,8 @@ impl NodeProcess {
         env: &[(&str, &str)],
     ) -> NodeProcess {
         let tag = env.iter().find(|(k, _)| *k == "USV_TEST_TAG").map(|(_, v)| format!("-{v}")).unwrap_or_default();
-        let log = log_dir.join(format!("{bin}{tag}.log"));
+        let name = Path::new(bin).file_name().and_then(|n| n.to_str()).unwrap_or(bin);
+        let log = log_dir.join(format!("{name}{tag}.log"));
         let out = std::fs::File::create(&log).expect("log file");
         let err = out.try_clone().expect("log file");
         let mut cmd = match netns {
@@ -101,7 +110,7 @@ impl NodeProcess {
             .stderr(err)
             .spawn()
             .unwrap_or_else(|e| panic!("cannot start {bin}: {e}"));
-        NodeProcess { name: bin.to_owned(), child: Some(child), log }
+        NodeProcess { name: name.to_owned(), child: Some(child), log }
     }
 
     pub fn pid(&self) -> u32 {

@@ -17,6 +17,10 @@ fn corpus_files() -> Vec<PathBuf> {
             std::fs::read_dir(dir).expect("tests/data").map(|e| e.expect("entry").path()).collect();
         entries.sort();
         for p in entries {
+            // tests/data/bags holds rosbag2 bags of typed topics, not NMEA recordings.
+            if p.is_dir() && p.file_name().is_some_and(|n| n == "bags") {
+                continue;
+            }
             if p.is_dir() {
                 walk(&p, out);
                 continue;

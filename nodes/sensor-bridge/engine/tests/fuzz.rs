@@ -36,6 +36,10 @@ fn corpus() -> &'static Vec<Vec<u8>> {
                 .unwrap_or_default();
             entries.sort();
             for p in entries {
+                // tests/data/bags holds rosbag2 bags of typed topics, not NMEA recordings.
+                if p.is_dir() && p.file_name().is_some_and(|n| n == "bags") {
+                    continue;
+                }
                 if p.is_dir() {
                     walk(&p, v);
                 } else if let Ok(bytes) = std::fs::read(&p) {
