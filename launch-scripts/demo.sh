@@ -4,12 +4,14 @@
 # Odesa (launch-scripts/params/default/routes/odesa-gulf.csv, 4 legs, 3 turns,
 # about 1.5 h of voyage) in a 0.8 kn current and a 20 kn wind, through the
 # whole vessel graph over real DDS — sensor bridge, CG reducer, planner,
-# drift estimator, deviation alarm, track controller, each its own process —
+# drift estimator, deviation alarm, track controller, vessel link, each its
+# own process —
 # on simulated time at 30 times real time, inside a loopback-only network
 # namespace, with a recorder on every topic. The simulator (vessel-sim, test
 # equipment) sends NMEA 0183 over UDP to the bridge as the ship's sensors
-# would and obeys control/rudder_order; track control is engaged from
-# "shore" (usv-command) once the plan is out. While it sails the watch is
+# would and obeys control/rudder_order; a shore post (shore-post) takes
+# command through vessel-link and engages track control once the plan is
+# out, and stays on the link. While it sails the watch is
 # printed once a second; at the end a summary (XTE, alerts, time) and where
 # the bag (rosbag2, MCAP) and the chart of the voyage (SVG) are.
 #

@@ -3,8 +3,11 @@
 # it did: the simulated ship (vessel-sim, publishing /clock) → NMEA over UDP →
 # the whole vessel graph (run-vessel.sh, every node with --use-sim-time) →
 # rudder orders back to the ship, with a recorder (vessel-bag record
-# --use-sim-time) on every topic; track control is engaged from "shore"
-# (usv-command) as soon as the approach checks accept it.
+# --use-sim-time) on every topic; a shore post (shore-post, on the same
+# simulated time) takes command through vessel-link and engages track
+# control as soon as the approach checks accept it, and keeps its heartbeat
+# going for the whole voyage (without it the vessel would enter its minimal
+# risk condition after vessel_link's link_timeout_s).
 #
 #   run-scenario.sh SCENARIO OUTDIR [--params-dir DIR] [--rate X]
 #                   [--duration S] [--bin-dir DIR] [--domain ID] [--no-engage]
@@ -64,7 +67,7 @@ if [ -z "$bin_dir" ]; then
   bin_dir="$repo/target/release"
   (cd "$repo" && cargo build --release --workspace --bins --locked)
 fi
-for b in vessel-sim vessel-bag usv-command; do
+for b in vessel-sim vessel-bag shore-post; do
   [ -x "$bin_dir/$b" ] || { echo "run-scenario: no $bin_dir/$b (cargo build --release)" >&2; exit 1; }
 done
 
@@ -96,18 +99,21 @@ voyage() {
   "$bin_dir/vessel-sim" "${sim_args[@]}" >"$log/vessel_sim.log" 2>&1 &
   local sim=$!
   say "scenario $scenario at ${rate}x, graph on domain $domain, NMEA on udp port $port"
+  local shore=0
   if [ -n "$engage" ]; then
-    # Refused until the plan is out and the position fresh (MSC.74(69) approach checks).
+    # Track control is refused until the plan is out and the position fresh
+    # (MSC.74(69) approach checks): retried for 30 s.
+    USV_USE_SIM_TIME=1 RUST_LOG=info,rustdds=off "$bin_dir/shore-post" --post-id "scenario shore post" \
+      --exec "take; retry 30 mode track" --stay --plain 0 >"$log/shore_post.out" 2>"$log/shore_post.log" &
+    shore=$!
     local engaged=""
-    for _ in $(seq 1 30); do
+    for _ in $(seq 1 600); do
       kill -0 $sim 2>/dev/null || break
-      if RUST_LOG=error,rustdds=off "$bin_dir/usv-command" --post "scenario shore post" --timeout 5 track \
-          >>"$log/usv_command.log" 2>&1; then
-        engaged=yes; break
-      fi
-      sleep 1
+      kill -0 $shore 2>/dev/null || break
+      grep -q "ok: mode track" "$log/shore_post.out" 2>/dev/null && { engaged=yes; break; }
+      sleep 0.1
     done
-    if [ -n "$engaged" ]; then say "track control engaged"; else say "track control NOT engaged"; fi
+    if [ -n "$engaged" ]; then say "track control engaged"; else say "track control NOT engaged: $(cat "$log/shore_post.out")"; fi
   fi
   local watcher=0
   if [ -n "$watch" ]; then
@@ -119,6 +125,7 @@ voyage() {
   wait $sim || rc=$?
   if [ $watcher -gt 0 ]; then kill -INT $watcher 2>/dev/null; wait $watcher 2>/dev/null || true; fi
   say "simulation ended (status $rc)"
+  if [ $shore -gt 0 ]; then kill -TERM $shore 2>/dev/null; wait $shore 2>/dev/null || true; fi
   # What every process cost, before they are stopped.
   resources "$log/supervisor.log" $recorder >"$outdir/resources.json" || true
   kill -INT $recorder 2>/dev/null || true

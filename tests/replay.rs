@@ -10,7 +10,9 @@
 //! with (`tests/scenarios/params/sea-trial`; the planner plans the same route
 //! again from them). Not the sensor bridge (its outputs are the recorded
 //! inputs) and not the simulator (the ship is the bag). `vessel-bag play
-//! --clock` plays the recorded typed sensor inputs and `shore/command` at
+//! --clock` plays the recorded typed sensor inputs and `control/command`
+//! (the shore's commands as vessel-link passed them on; vessel-link is not
+//! in the replayed graph) at
 //! 10 times real time (5 with the debug build; or `USV_REPLAY_RATE`) and is the graph's clock;
 //! `vessel-bag record --use-sim-time` records the outputs; both bags are read
 //! back with the `vessel_bag` library and compared:
@@ -115,7 +117,8 @@ fn rate() -> f64 {
 
 const NAMESPACE: &str = "/usv";
 
-/// The recorded inputs played: the sensor bridge's typed outputs and the shore's command.
+/// The recorded inputs played: the sensor bridge's typed outputs and the
+/// commands vessel-link passed on to the controller.
 const INPUTS: [&str; 8] = [
     "sensors/gnss/fix",
     "sensors/gnss/velocity",
@@ -124,7 +127,7 @@ const INPUTS: [&str; 8] = [
     "sensors/wind",
     "sensors/rudder",
     "sensors/health",
-    "shore/command",
+    "control/command",
 ];
 
 /// The graph's outputs recorded and compared.

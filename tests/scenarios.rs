@@ -44,7 +44,8 @@ fn release_bin_dir() -> PathBuf {
             .unwrap_or_else(|| support::repo_root().join("target"))
             .join("release")
     });
-    for bin in ["vessel-sim", "vessel-bag", "usv-command", "sensor-bridge", "track-controller", "planner"] {
+    for bin in ["vessel-sim", "vessel-bag", "shore-post", "vessel-link", "sensor-bridge", "track-controller", "planner"]
+    {
         assert!(
             dir.join(bin).exists(),
             "{} not built: the scenario suite runs the release binaries \

@@ -1,13 +1,14 @@
 //! The loop around the plan on real DDS, every node its own process: sensor
 //! bridge, CG reducer, drift estimator, planner, track controller and
 //! deviation alarm. A scripted ship sails the planned leg 40 m to starboard of
-//! it (NMEA over UDP into the bridge); the shore engages track control on
-//! shore/command. The controller must steer back to port with XTE, lag and
+//! it (NMEA over UDP into the bridge); track control is engaged on
+//! control/command (the controller's own input). The controller must steer back to port with XTE, lag and
 //! the next wheel-over in control/status, the alarm must raise the XTE alarm
 //! with the same XTE (one function, one sign); when the GNSS goes silent the
 //! controller must dead-reckon and the alarm must raise position lost; a stop
-//! command from the operator's tool (usv-command) must bring the rudder back
-//! amidships, and a track command for another plan must be refused.
+//! from the shore post (`shore-post --exec`, through vessel-link) must bring
+//! the rudder back amidships, and a track command for another plan must be
+//! refused by the controller, the reason shown on shore.
 
 use std::net::UdpSocket;
 use std::time::{Duration, Instant};
@@ -62,7 +63,7 @@ fn five_nodes_close_the_loop_around_the_plan_with_orders_and_alerts() {
     let headings = Listener::start(topics::CONTROL_HEADING_ORDER, domain, "/usv");
     let alerts = Listener::start(topics::ALARMS_STATE, domain, "/usv");
     let deviations = Listener::start(topics::ALARMS_DEVIATION, domain, "/usv");
-    let shore = TestPublisher::start(topics::SHORE_COMMAND, domain, "/usv");
+    let shore = TestPublisher::start(topics::CONTROL_COMMAND, domain, "/usv");
 
     let port = free_udp_port();
     let input = format!("udp://127.0.0.1:{port}");
@@ -74,6 +75,7 @@ fn five_nodes_close_the_loop_around_the_plan_with_orders_and_alerts() {
         NodeProcess::start("drift-estimator", &[], domain, &dir),
         NodeProcess::start("cg-reducer", &[], domain, &dir),
         NodeProcess::start("sensor-bridge", &["--input", &input], domain, &dir),
+        NodeProcess::start("vessel-link", &[], domain, &dir),
     ];
 
     let plan_msg: Trajectory = plans
@@ -196,35 +198,39 @@ fn five_nodes_close_the_loop_around_the_plan_with_orders_and_alerts() {
     );
     assert_eq!(statuses.snapshot().last().map(|s| s.mode), Some(ControlStatus::MODE_TRACK), "DR keeps track control");
 
-    // Stop from shore with the operator's command-line tool: rudder back amidships.
-    let usv_command = |args: Vec<String>| {
+    // Stop from the shore post: it takes command and orders stop, through vessel-link.
+    let shore_post = |script: &str| {
         let domain = domain.to_string();
+        let script = script.to_owned();
         std::thread::spawn(move || {
-            let args: Vec<&str> = args.iter().map(String::as_str).collect();
-            run_to_exit("usv-command", &args, &[("ROS_DOMAIN_ID", domain.as_str())], Duration::from_secs(30))
+            let args = ["--post-id", "shore post test", "--exec", &script];
+            run_to_exit("shore-post", &args, &[("ROS_DOMAIN_ID", domain.as_str())], Duration::from_secs(60))
         })
     };
-    let stopping = usv_command(vec!["--post".into(), "shore post test".into(), "stop".into()]);
+    let stopping = shore_post("take; mode stop");
     while !stopping.is_finished() {
         send(true);
         std::thread::sleep(Duration::from_millis(200));
     }
-    let (status, out, err) = stopping.join().expect("usv-command thread");
-    assert_eq!(status.and_then(|s| s.code()), Some(0), "usv-command stop: {out}{err}");
-    assert!(out.starts_with("ok: stop"), "{out}");
+    let (status, out, err) = stopping.join().expect("shore-post thread");
+    assert_eq!(status.and_then(|s| s.code()), Some(0), "shore-post take; mode stop: {out}{err}");
+    assert!(out.contains("ok: take command: shore post test holds command"), "{out}");
+    assert!(out.contains("ok: mode stop: stop by shore post test"), "{out}");
     let stopped =
         || rudders.snapshot().last().is_some_and(|r| r.mode == ControlStatus::MODE_STOP && r.rudder_rad == 0.0);
     assert!(run(15.0, true, &stopped), "rudder not amidships after stop: {:?}", rudders.snapshot().last());
 
-    // Track on a plan other than the one in force is refused, with the reason.
-    let refusing = usv_command(vec!["track".into(), "--plan-id".into(), "some-other-plan".into()]);
+    // Track on a plan other than the one in force: vessel-link passes it on
+    // (the post holds command: a new process of the same post, whose
+    // sequences start again), the controller refuses it, the post says why.
+    let refusing = shore_post("mode track some-other-plan");
     while !refusing.is_finished() {
         send(true);
         std::thread::sleep(Duration::from_millis(200));
     }
-    let (status, out, err) = refusing.join().expect("usv-command thread");
-    assert_eq!(status.and_then(|s| s.code()), Some(1), "usv-command track: {out}{err}");
-    assert!(out.contains("track refused") && out.contains("some-other-plan"), "{out}");
+    let (status, out, err) = refusing.join().expect("shore-post thread");
+    assert_eq!(status.and_then(|s| s.code()), Some(1), "shore-post mode track: {out}{err}");
+    assert!(out.contains("refused by the track controller: track refused") && out.contains("some-other-plan"), "{out}");
     for s in statuses.snapshot() {
         assert!(non_finite_fields(&s).is_empty(), "{s:?}");
     }

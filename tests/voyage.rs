@@ -2,8 +2,9 @@
 //! loopback DDS: vessel-sim (the example container ship in a 0.8 kn cross
 //! current, GNSS dropout for 20 s) → sensor bridge → CG reducer → drift
 //! estimator → planner → track controller → deviation alarm, with
-//! vessel-bag recording every topic. Track control is engaged from shore with
-//! usv-command. Real time, about 100 s.
+//! vessel-bag recording every topic. A shore post (shore-post, through
+//! vessel-link) takes command and engages track control, and stays on the
+//! link for the voyage. Real time, about 100 s.
 //!
 //! Must hold: track control engaged and kept (dead reckoning through the
 //! dropout, no fallback); the CG within the route's 50 m limit all the way;
@@ -73,6 +74,7 @@ fn a_voyage_in_a_cross_current_with_a_gnss_dropout_stays_on_track() {
         NodeProcess::start("drift-estimator", &[], domain, &dir),
         NodeProcess::start("cg-reducer", &[], domain, &dir),
         NodeProcess::start("sensor-bridge", &["--input", &input], domain, &dir),
+        NodeProcess::start("vessel-link", &[], domain, &dir),
     ];
     plans.wait_for(Duration::from_secs(30), |p| !p.is_empty());
     let scenario = dir.join("scenario.yaml").to_str().unwrap_or_default().to_owned();
@@ -80,21 +82,14 @@ fn a_voyage_in_a_cross_current_with_a_gnss_dropout_stays_on_track() {
     let started = Instant::now();
 
     // Engage from shore; the approach checks refuse until the position is fresh.
-    let mut engaged = false;
-    while !engaged && started.elapsed() < Duration::from_secs(30) {
-        let (status, out, _) = run_to_exit(
-            "usv-command",
-            &["--post", "voyage test", "--timeout", "5", "track"],
-            &[("ROS_DOMAIN_ID", domain.to_string().as_str())],
-            Duration::from_secs(20),
-        );
-        engaged = status.and_then(|s| s.code()) == Some(0);
-        if !engaged {
-            eprintln!("not yet: {out}");
-            std::thread::sleep(Duration::from_secs(1));
-        }
-    }
-    assert!(engaged, "track control never engaged: {:?}", statuses.snapshot().last());
+    let shore = NodeProcess::start(
+        "shore-post",
+        &["--post-id", "voyage test", "--exec", "take; retry 30 mode track", "--stay", "--plain", "0"],
+        domain,
+        &dir,
+    );
+    let engaged = shore.wait_for_log("ok: mode track", 1, Duration::from_secs(45));
+    assert!(engaged, "track control never engaged: {:?}\n{}", statuses.snapshot().last(), shore.log_plain());
     let engaged_at = started.elapsed().as_secs_f64();
 
     // Sail past the dropout (45–65 s of sim time) and 30 s beyond.

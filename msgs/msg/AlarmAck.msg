@@ -1,4 +1,5 @@
-# An operator's acknowledgement or silencing of one alert (shore/alarm_ack).
+# An operator's acknowledgement or silencing of one alert (shore/alarm_ack; vessel-link passes
+# the holder's on to the deviation alarm on alarms/ack).
 
 # stamp: when the operator acted. frame_id: empty.
 std_msgs/Header header
@@ -8,6 +9,9 @@ string alert_id
 
 # Who acted: the shore post's id (logged, and shown in Alert.acknowledged_by).
 string by
+
+# Per-post counter of shore/alarm_ack, +1 per message from 1 (see ControlCommand.seq).
+uint32 seq
 
 # What the operator did.
 uint8 ACTION_ACKNOWLEDGE = 0

@@ -10,5 +10,9 @@ string route_name
 # Where the route came from: a file path, or the shore post that sent it.
 string source
 
+# From shore: per-post counter of shore/route, +1 per route from 1 (see
+# ControlCommand.seq); 0 for a route loaded from a file.
+uint32 seq
+
 # At least two waypoints, in sailing order.
 RouteWaypoint[] waypoints

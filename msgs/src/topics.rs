@@ -125,7 +125,7 @@ pub const NAV_DRIFT: Topic<CurrentEstimate> = Topic::new(
     "estimated set and drift of the current with covariance, leeway, drift angle",
 );
 pub const PLAN_ROUTE: Topic<Route> =
-    Topic::new("plan/route", Qos::LATCHED_STATE, "route to plan, sent from shore (or loaded by the planner)");
+    Topic::new("plan/route", Qos::LATCHED_STATE, "route to plan: the command holder's, passed on by vessel-link");
 pub const PLAN_TRAJECTORY: Topic<Trajectory> = Topic::new(
     "plan/trajectory",
     Qos::LATCHED_STATE,
@@ -136,8 +136,21 @@ pub const ALARMS_STATE: Topic<AlertList> = Topic::new(
     Qos::LATCHED_STATE,
     "every alert with its BAM state (deviation, XTE, wheel-over, sensors lost, ...)",
 );
-pub const SHORE_ALARM_ACK: Topic<AlarmAck> =
-    Topic::new("shore/alarm_ack", Qos::EVENTS, "an operator's acknowledgement or silencing of an alert");
+pub const SHORE_ALARM_ACK: Topic<AlarmAck> = Topic::new(
+    "shore/alarm_ack",
+    Qos::EVENTS,
+    "an operator's acknowledgement or silencing of an alert, to vessel-link",
+);
+pub const ALARMS_ACK: Topic<AlarmAck> = Topic::new(
+    "alarms/ack",
+    Qos::EVENTS,
+    "acknowledgement or silencing of the post in command, passed on by vessel-link to the alert list",
+);
+pub const ALARMS_CONDITIONS: Topic<AlertCondition> = Topic::new(
+    "alarms/conditions",
+    Qos::EVENTS,
+    "alert conditions of other monitors (link loss, ...) for the alert list of the deviation alarm",
+);
 pub const ALARMS_DEVIATION: Topic<TrackDeviation> = Topic::new(
     "alarms/deviation",
     Qos::SENSOR_STREAM,
@@ -146,7 +159,31 @@ pub const ALARMS_DEVIATION: Topic<TrackDeviation> = Topic::new(
 pub const SHORE_COMMAND: Topic<ControlCommand> = Topic::new(
     "shore/command",
     Qos::EVENTS,
-    "an operator's steering command: stop, manual rudder, heading hold, track",
+    "an operator's steering command (stop, manual rudder, heading hold, track), to vessel-link",
+);
+pub const SHORE_AUTHORITY: Topic<CommandAuthority> =
+    Topic::new("shore/authority", Qos::EVENTS, "a shore post takes, releases, hands over or accepts command");
+pub const SHORE_ROUTE: Topic<Route> =
+    Topic::new("shore/route", Qos::EVENTS, "a route from a shore post, to vessel-link (then plan/route)");
+pub const SHORE_HEARTBEAT: Topic<ShoreHeartbeat> = Topic::new(
+    "shore/heartbeat",
+    Qos::SENSOR_STREAM,
+    "a shore post's heartbeat: seq, echo of the vessel's, resynchronised or not",
+);
+pub const VESSEL_HEARTBEAT: Topic<VesselHeartbeat> = Topic::new(
+    "vessel/heartbeat",
+    Qos::SENSOR_STREAM,
+    "vessel-link's heartbeat: command holder, link to every post, minimal risk condition, state to resynchronise",
+);
+pub const VESSEL_COMMAND_RESULT: Topic<CommandResult> = Topic::new(
+    "vessel/command_result",
+    Qos::EVENTS,
+    "vessel-link's answer to every shore command: accepted, or refused and why",
+);
+pub const CONTROL_COMMAND: Topic<ControlCommand> = Topic::new(
+    "control/command",
+    Qos::EVENTS,
+    "steering command checked by vessel-link (the holder's, or its own minimal risk one), to the track controller",
 );
 pub const CONTROL_HEADING_ORDER: Topic<HeadingOrder> = Topic::new(
     "control/heading_order",
@@ -192,8 +229,16 @@ pub fn all() -> Vec<TopicInfo> {
         PLAN_TRAJECTORY.info(),
         ALARMS_STATE.info(),
         ALARMS_DEVIATION.info(),
+        ALARMS_ACK.info(),
+        ALARMS_CONDITIONS.info(),
         SHORE_ALARM_ACK.info(),
         SHORE_COMMAND.info(),
+        SHORE_AUTHORITY.info(),
+        SHORE_ROUTE.info(),
+        SHORE_HEARTBEAT.info(),
+        VESSEL_HEARTBEAT.info(),
+        VESSEL_COMMAND_RESULT.info(),
+        CONTROL_COMMAND.info(),
         CONTROL_HEADING_ORDER.info(),
         CONTROL_RUDDER_ORDER.info(),
         CONTROL_STATUS.info(),

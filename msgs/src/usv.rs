@@ -262,6 +262,7 @@ pub struct Route {
     pub header: Header,
     pub route_name: String,
     pub source: String,
+    pub seq: u32,
     pub waypoints: Vec<RouteWaypoint>,
 }
 crate::ros_message!(Route, "usv_msgs", "Route", "../msg/Route.msg", [Header, RouteWaypoint]);
@@ -406,6 +407,7 @@ impl Alert {
     pub const KIND_STALE_PLAN: u8 = 10;
     pub const KIND_TRACK_CONTROL: u8 = 11;
     pub const KIND_DEAD_RECKONING: u8 = 12;
+    pub const KIND_LINK_LOST: u8 = 13;
     pub const PRIORITY_CAUTION: u8 = 0;
     pub const PRIORITY_WARNING: u8 = 1;
     pub const PRIORITY_ALARM: u8 = 2;
@@ -426,12 +428,13 @@ pub struct AlertList {
 }
 crate::ros_message!(AlertList, "usv_msgs", "AlertList", "../msg/AlertList.msg", [Header, Alert]);
 
-/// `usv_msgs/msg/AlarmAck` (`shore/alarm_ack`).
+/// `usv_msgs/msg/AlarmAck` (`shore/alarm_ack`, `alarms/ack`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct AlarmAck {
     pub header: Header,
     pub alert_id: String,
     pub by: String,
+    pub seq: u32,
     pub action: u8,
 }
 crate::ros_message!(AlarmAck, "usv_msgs", "AlarmAck", "../msg/AlarmAck.msg", [Header]);
@@ -440,11 +443,12 @@ impl AlarmAck {
     pub const ACTION_SILENCE: u8 = 1;
 }
 
-/// `usv_msgs/msg/ControlCommand` (`shore/command`).
+/// `usv_msgs/msg/ControlCommand` (`shore/command`, `control/command`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct ControlCommand {
     pub header: Header,
     pub post_id: String,
+    pub seq: u32,
     pub mode: u8,
     pub heading_rad: f64,
     pub rudder_rad: f64,
@@ -558,6 +562,122 @@ pub struct TrackDeviation {
 }
 crate::ros_message!(TrackDeviation, "usv_msgs", "TrackDeviation", "../msg/TrackDeviation.msg", [Header]);
 
+/// `usv_msgs/msg/ShoreHeartbeat` (`shore/heartbeat`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct ShoreHeartbeat {
+    pub header: Header,
+    pub post_id: String,
+    pub seq: u32,
+    pub echo_seq: u32,
+    pub echo_stamp: Time,
+    pub echo_hold_s: f64,
+    pub synchronised: bool,
+    pub plan_id: String,
+    pub plan_revision: u32,
+    pub alerts_stamp: Time,
+    pub round_trip_s: f64,
+    pub loss_ratio: f64,
+}
+crate::ros_message!(ShoreHeartbeat, "usv_msgs", "ShoreHeartbeat", "../msg/ShoreHeartbeat.msg", [Header, Time]);
+
+/// `usv_msgs/msg/LinkPeer`: one shore post in a vessel heartbeat.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct LinkPeer {
+    pub post_id: String,
+    pub last_seq: u32,
+    pub last_stamp: Time,
+    pub age_s: f64,
+    pub echo_hold_s: f64,
+    pub alive: bool,
+    pub synchronised: bool,
+    pub round_trip_s: f64,
+    pub loss_ratio: f64,
+}
+crate::ros_message!(LinkPeer, "usv_msgs", "LinkPeer", "../msg/LinkPeer.msg", [Time]);
+
+/// `usv_msgs/msg/VesselHeartbeat` (`vessel/heartbeat`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct VesselHeartbeat {
+    pub header: Header,
+    pub seq: u32,
+    pub command_holder: String,
+    pub handover_to: String,
+    pub link_state: u8,
+    pub minimal_risk_condition: u8,
+    pub minimal_risk_active: bool,
+    pub minimal_risk_text: String,
+    pub plan_id: String,
+    pub plan_revision: u32,
+    pub alerts_stamp: Time,
+    pub mode: u8,
+    pub status_seq: u32,
+    pub peers: Vec<LinkPeer>,
+}
+crate::ros_message!(
+    VesselHeartbeat,
+    "usv_msgs",
+    "VesselHeartbeat",
+    "../msg/VesselHeartbeat.msg",
+    [Header, Time, LinkPeer]
+);
+impl VesselHeartbeat {
+    pub const LINK_UP: u8 = 0;
+    pub const LINK_LOST: u8 = 1;
+    pub const MRC_CONTINUE_TO_WAYPOINT: u8 = 0;
+    pub const MRC_HEADING_HOLD: u8 = 1;
+    pub const MRC_STOP: u8 = 2;
+}
+
+/// `usv_msgs/msg/CommandAuthority` (`shore/authority`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct CommandAuthority {
+    pub header: Header,
+    pub post_id: String,
+    pub seq: u32,
+    pub action: u8,
+    pub to_post_id: String,
+}
+crate::ros_message!(CommandAuthority, "usv_msgs", "CommandAuthority", "../msg/CommandAuthority.msg", [Header]);
+impl CommandAuthority {
+    pub const ACTION_TAKE: u8 = 0;
+    pub const ACTION_RELEASE: u8 = 1;
+    pub const ACTION_HAND_OVER: u8 = 2;
+    pub const ACTION_ACCEPT: u8 = 3;
+}
+
+/// `usv_msgs/msg/CommandResult` (`vessel/command_result`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct CommandResult {
+    pub header: Header,
+    pub post_id: String,
+    pub seq: u32,
+    pub topic: u8,
+    pub accepted: bool,
+    pub reason: String,
+}
+crate::ros_message!(CommandResult, "usv_msgs", "CommandResult", "../msg/CommandResult.msg", [Header]);
+impl CommandResult {
+    pub const TOPIC_COMMAND: u8 = 0;
+    pub const TOPIC_AUTHORITY: u8 = 1;
+    pub const TOPIC_ALARM_ACK: u8 = 2;
+    pub const TOPIC_ROUTE: u8 = 3;
+}
+
+/// `usv_msgs/msg/AlertCondition` (`alarms/conditions`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct AlertCondition {
+    pub header: Header,
+    pub source: String,
+    pub id: String,
+    pub kind: u8,
+    pub priority: u8,
+    pub active: bool,
+    pub text: String,
+    pub value: f64,
+    pub limit: f64,
+}
+crate::ros_message!(AlertCondition, "usv_msgs", "AlertCondition", "../msg/AlertCondition.msg", [Header]);
+
 /// Every `usv_msgs` type, for tests that check the `.msg` files and the build list.
 pub fn all_types() -> Vec<crate::TypeInfo> {
     use crate::RosMessage;
@@ -565,8 +685,11 @@ pub fn all_types() -> Vec<crate::TypeInfo> {
         AisTarget::type_info(),
         AlarmAck::type_info(),
         Alert::type_info(),
+        AlertCondition::type_info(),
         AlertList::type_info(),
         CgState::type_info(),
+        CommandAuthority::type_info(),
+        CommandResult::type_info(),
         ControlCommand::type_info(),
         ControlStatus::type_info(),
         CurrentEstimate::type_info(),
@@ -575,6 +698,7 @@ pub fn all_types() -> Vec<crate::TypeInfo> {
         Heading::type_info(),
         HeadingOrder::type_info(),
         HullPoint::type_info(),
+        LinkPeer::type_info(),
         NmeaSentence::type_info(),
         Route::type_info(),
         RouteWaypoint::type_info(),
@@ -582,11 +706,13 @@ pub fn all_types() -> Vec<crate::TypeInfo> {
         RudderOrder::type_info(),
         SensorHealth::type_info(),
         SensorStream::type_info(),
+        ShoreHeartbeat::type_info(),
         TrackDeviation::type_info(),
         Trajectory::type_info(),
         TrajectoryPoint::type_info(),
         TrajectorySegment::type_info(),
         TurnPlan::type_info(),
+        VesselHeartbeat::type_info(),
         WaterCurrent::type_info(),
         WaterSpeed::type_info(),
         Wind::type_info(),

@@ -451,10 +451,102 @@ fn samples() -> Cases {
             header: header(24, 34, ""),
             alert_id: "deviation".into(),
             by: "shore post Odesa-1".into(),
+            seq: 7,
             action: AlarmAck::ACTION_SILENCE,
         },
     );
     c.add("default", AlarmAck::default());
+    c.add(
+        "link lost",
+        AlertCondition {
+            header: header(24, 35, ""),
+            source: "vessel_link".into(),
+            id: "link_lost".into(),
+            kind: Alert::KIND_LINK_LOST,
+            priority: Alert::PRIORITY_ALARM,
+            active: true,
+            text: "no heartbeat from Odesa-1 for 12 s".into(),
+            value: 12.25,
+            limit: 10.0,
+        },
+    );
+    c.add("default", AlertCondition::default());
+
+    // --- the shore link -----------------------------------------------------------
+    c.add(
+        "resynchronised",
+        ShoreHeartbeat {
+            header: header(26, 1, ""),
+            post_id: "Одеса-1".into(),
+            seq: 4_000_000_000,
+            echo_seq: 17,
+            echo_stamp: Time { sec: 25, nanosec: 999_000_000 },
+            echo_hold_s: 0.25,
+            synchronised: true,
+            plan_id: "odesa-gulf".into(),
+            plan_revision: 2,
+            alerts_stamp: Time { sec: 20, nanosec: 5 },
+            round_trip_s: 0.0625,
+            loss_ratio: 0.125,
+        },
+    );
+    c.add("default", ShoreHeartbeat::default());
+    let peer = LinkPeer {
+        post_id: "Odesa-1".into(),
+        last_seq: 41,
+        last_stamp: Time { sec: 26, nanosec: 1 },
+        age_s: 0.5,
+        echo_hold_s: 0.375,
+        alive: true,
+        synchronised: false,
+        round_trip_s: 0.03125,
+        loss_ratio: 0.0,
+    };
+    c.add("alive", peer.clone());
+    c.add("default", LinkPeer::default());
+    c.add(
+        "two posts, link lost",
+        VesselHeartbeat {
+            header: header(27, 2, ""),
+            seq: 99,
+            command_holder: "Odesa-1".into(),
+            handover_to: "".into(),
+            link_state: VesselHeartbeat::LINK_LOST,
+            minimal_risk_condition: VesselHeartbeat::MRC_HEADING_HOLD,
+            minimal_risk_active: true,
+            minimal_risk_text: "heading hold 270°".into(),
+            plan_id: "odesa-gulf".into(),
+            plan_revision: 3,
+            alerts_stamp: Time { sec: 26, nanosec: 7 },
+            mode: ControlStatus::MODE_HEADING,
+            status_seq: 1234,
+            peers: vec![peer, LinkPeer { post_id: "Izmail".into(), ..LinkPeer::default() }],
+        },
+    );
+    c.add("default", VesselHeartbeat::default());
+    c.add(
+        "hand over",
+        CommandAuthority {
+            header: header(28, 3, ""),
+            post_id: "Odesa-1".into(),
+            seq: 3,
+            action: CommandAuthority::ACTION_HAND_OVER,
+            to_post_id: "Izmail".into(),
+        },
+    );
+    c.add("default", CommandAuthority::default());
+    c.add(
+        "refused",
+        CommandResult {
+            header: header(28, 4, ""),
+            post_id: "Izmail".into(),
+            seq: 12,
+            topic: CommandResult::TOPIC_COMMAND,
+            accepted: false,
+            reason: "Izmail does not hold command (Odesa-1 does)".into(),
+        },
+    );
+    c.add("default", CommandResult::default());
 
     // --- control ----------------------------------------------------------------
     c.add(
@@ -462,6 +554,7 @@ fn samples() -> Cases {
         ControlCommand {
             header: header(25, 35, ""),
             post_id: "shore post Odesa-1".into(),
+            seq: 12,
             mode: ControlCommand::MODE_TRACK,
             // NaN ("hold the present heading") is left out: JSON has no NaN.
             heading_rad: 1.5,
@@ -594,6 +687,7 @@ fn samples() -> Cases {
             header: header(20, 30, ""),
             route_name: "Fishing Port 8".into(),
             source: "shore post Odesa-1".into(),
+            seq: 2,
             waypoints: vec![wp0.clone(), wp1.clone()],
         },
     );

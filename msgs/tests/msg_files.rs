@@ -42,6 +42,10 @@ const FLOAT_NAME_ALLOWED: &[(&str, &str, &str)] = &[
         "same name, layout and unit (m^2, ENU, row-major) as sensor_msgs/NavSatFix.position_covariance, \
          so tools and readers can treat both alike; the unit is in the comment",
     ),
+    ("ShoreHeartbeat", "loss_ratio", "a fraction of heartbeats (0..1): dimensionless"),
+    ("LinkPeer", "loss_ratio", "a fraction of heartbeats (0..1): dimensionless"),
+    ("AlertCondition", "value", "its unit depends on the alert kind, as Alert.value"),
+    ("AlertCondition", "limit", "its unit depends on the alert kind, as Alert.limit"),
     ("Alert", "value", "its unit depends on the alert kind (m, rad or s), as the comment says"),
     ("Alert", "limit", "its unit depends on the alert kind (m, rad or s), as the comment says"),
     (
@@ -707,12 +711,15 @@ fn rust_constants() -> Vec<RustConst> {
         Alert => [
             KIND_DEVIATION, KIND_CROSS_TRACK, KIND_COURSE_DIFFERENCE, KIND_TIME_LAG, KIND_EARLY_COURSE_CHANGE,
             KIND_WHEEL_OVER, KIND_END_OF_TRACK, KIND_POSITION_LOST, KIND_HEADING_LOST, KIND_LOG_LOST, KIND_STALE_PLAN, KIND_TRACK_CONTROL,
-            KIND_DEAD_RECKONING,
+            KIND_DEAD_RECKONING, KIND_LINK_LOST,
             PRIORITY_CAUTION, PRIORITY_WARNING, PRIORITY_ALARM, STATE_ACTIVE_UNACKNOWLEDGED, STATE_ACTIVE_SILENCED,
             STATE_ACTIVE_ACKNOWLEDGED, STATE_RECTIFIED_UNACKNOWLEDGED, STATE_NORMAL,
         ],
         AlarmAck => [ACTION_ACKNOWLEDGE, ACTION_SILENCE],
         ControlCommand => [MODE_STOP, MODE_MANUAL, MODE_HEADING, MODE_TRACK],
+        CommandAuthority => [ACTION_TAKE, ACTION_RELEASE, ACTION_HAND_OVER, ACTION_ACCEPT],
+        CommandResult => [TOPIC_COMMAND, TOPIC_AUTHORITY, TOPIC_ALARM_ACK, TOPIC_ROUTE],
+        VesselHeartbeat => [LINK_UP, LINK_LOST, MRC_CONTINUE_TO_WAYPOINT, MRC_HEADING_HOLD, MRC_STOP],
         ControlStatus => [
             MODE_STOP, MODE_MANUAL, MODE_HEADING, MODE_TRACK, POSITION_NONE, POSITION_GNSS, POSITION_DEAD_RECKONING,
         ],

@@ -71,7 +71,9 @@ impl NodeProcess {
     }
 
     /// Starts `bin` inside network namespace `netns` (when given), with extra
-    /// environment. The log is `<log_dir>/<bin>[-<tag>].log`.
+    /// environment (which overrides the defaults `ROS_DOMAIN_ID` = `domain`,
+    /// `ROS_DISTRO`, `RUST_LOG`; `"<unset>"` removes a variable). The log is
+    /// `<log_dir>/<bin>[-<tag>].log`, the tag being `USV_TEST_TAG` of `env`.
     pub fn start_in(
         netns: Option<&str>,
         bin: &str,
@@ -93,6 +95,10 @@ impl NodeProcess {
             }
             None => Command::new(bin_path(bin)),
         };
+        cmd.env("ROS_DOMAIN_ID", domain.to_string())
+            .env("ROS_DISTRO", "jazzy")
+            .env("RUST_LOG", std::env::var("RUST_LOG").unwrap_or_else(|_| "info,rustdds=warn".into()));
+        // After the defaults: `env` may override them (e.g. RUST_LOG).
         for (k, v) in env {
             if *v == "<unset>" {
                 cmd.env_remove(k);
@@ -102,9 +108,6 @@ impl NodeProcess {
         }
         let child = cmd
             .args(args)
-            .env("ROS_DOMAIN_ID", domain.to_string())
-            .env("ROS_DISTRO", "jazzy")
-            .env("RUST_LOG", std::env::var("RUST_LOG").unwrap_or_else(|_| "info,rustdds=warn".into()))
             .stdin(Stdio::null())
             .stdout(out)
             .stderr(err)
@@ -602,4 +605,254 @@ pub fn write_route_and_planner(
     )
     .expect("planner params");
     (route, params, waypoints)
+}
+
+// ---------------------------------------------------------------------------
+// A vessel and a shore network: two network namespaces joined by a veth pair
+// (`netns_pair_up` of launch-scripts/netns.sh), for the tests of what DDS
+// does when the shore link is cut and restored.
+
+/// Why network namespaces cannot be made on this machine (not root, no
+/// iproute2, or `ip netns add` refused), or None when they can.
+pub fn netns_unavailable() -> Option<String> {
+    // The effective uid: second field of `Uid:` in /proc/self/status.
+    let euid = std::fs::read_to_string("/proc/self/status").ok().and_then(|s| {
+        s.lines().find_map(|l| l.strip_prefix("Uid:").and_then(|r| r.split_whitespace().nth(1)?.parse::<u32>().ok()))
+    });
+    if euid != Some(0) {
+        return Some(format!(
+            "not root (effective uid {}): network namespaces need root",
+            euid.map_or("unknown".to_owned(), |u| u.to_string())
+        ));
+    }
+    if !Command::new("ip").arg("-V").stdout(Stdio::null()).stderr(Stdio::null()).status().is_ok_and(|s| s.success()) {
+        return Some("iproute2 (`ip`) is not installed".to_owned());
+    }
+    let probe = format!("usvprobe{}-{}", std::process::id(), NEXT_PAIR.fetch_add(1, Ordering::Relaxed));
+    match Command::new("ip").args(["netns", "add", &probe]).output() {
+        Ok(out) if out.status.success() => {
+            let _ = Command::new("ip").args(["netns", "del", &probe]).status();
+            None
+        }
+        Ok(out) => Some(format!("`ip netns add` refused: {}", String::from_utf8_lossy(&out.stderr).trim())),
+        Err(e) => Some(format!("cannot run `ip netns add`: {e}")),
+    }
+}
+
+/// Prints the one line that says a test was skipped, and why.
+pub fn skip(test: &str, why: &str) {
+    eprintln!("SKIPPED {test}: {why}");
+}
+
+static NEXT_PAIR: AtomicU16 = AtomicU16::new(0);
+
+/// Runs `function args...` of launch-scripts/netns.sh in bash; Err(stderr).
+pub fn netns_sh(function: &str, args: &[&str]) -> Result<(), String> {
+    let script = repo_root().join("launch-scripts/netns.sh");
+    let out = Command::new("bash")
+        .arg("-c")
+        .arg(format!(". \"$0\" && {function} \"$@\""))
+        .arg(&script)
+        .args(args)
+        .stdin(Stdio::null())
+        .output()
+        .map_err(|e| format!("cannot run bash: {e}"))?;
+    if out.status.success() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{function} {} failed ({}): {}",
+            args.join(" "),
+            out.status,
+            String::from_utf8_lossy(&out.stderr).trim()
+        ))
+    }
+}
+
+/// Two network namespaces, a vessel's and a shore post's, joined by a veth
+/// pair and nothing else (see `netns_pair_up` in launch-scripts/netns.sh):
+/// `veth-vessel` 10.213.0.1/24 and `veth-shore` 10.213.0.2/24, lo up and
+/// multicast on everywhere. No packet can leave the machine: nothing is
+/// attached to an interface of the namespace the test runs in. Removed with
+/// every process inside on drop, also when the test panics; declare it
+/// before the [`NodeProcess`]es that run in it, so that they stop first.
+pub struct VethPair {
+    vessel: String,
+    shore: String,
+}
+
+impl VethPair {
+    pub const VESSEL_ADDR: std::net::Ipv4Addr = std::net::Ipv4Addr::new(10, 213, 0, 1);
+    pub const SHORE_ADDR: std::net::Ipv4Addr = std::net::Ipv4Addr::new(10, 213, 0, 2);
+    pub const VESSEL_VETH: &'static str = "veth-vessel";
+    pub const SHORE_VETH: &'static str = "veth-shore";
+
+    /// Creates a pair under names no other test or run uses
+    /// (`usvveth-v<pid>-<n>`, `usvveth-s<pid>-<n>`), after removing the pairs
+    /// of test processes that died without cleaning up.
+    pub fn create() -> Result<VethPair, String> {
+        remove_stale_pairs();
+        let n = NEXT_PAIR.fetch_add(1, Ordering::Relaxed);
+        let (vessel, shore) =
+            (format!("usvveth-v{}-{n}", std::process::id()), format!("usvveth-s{}-{n}", std::process::id()));
+        netns_sh("netns_pair_up", &[&vessel, &shore])?;
+        let pair = VethPair { vessel, shore };
+        pair.write_sidecar();
+        // The addresses the shell functions gave are the ones tests use.
+        for (ns, dev, addr) in
+            [(&pair.vessel, Self::VESSEL_VETH, Self::VESSEL_ADDR), (&pair.shore, Self::SHORE_VETH, Self::SHORE_ADDR)]
+        {
+            let out = Command::new("ip")
+                .args(["-n", ns, "-o", "-4", "addr", "show", "dev", dev])
+                .output()
+                .map_err(|e| format!("ip addr: {e}"))?;
+            let text = String::from_utf8_lossy(&out.stdout);
+            if !text.contains(&format!(" {addr}/24 ")) {
+                return Err(format!("{dev} in {ns} should have {addr}/24: {}", text.trim()));
+            }
+        }
+        Ok(pair)
+    }
+
+    /// [`VethPair::create`], or None after printing why the test is skipped
+    /// when this machine forbids namespaces. Any other failure panics.
+    pub fn create_or_skip(test: &str) -> Option<VethPair> {
+        if let Some(why) = netns_unavailable() {
+            skip(test, &why);
+            return None;
+        }
+        Some(VethPair::create().unwrap_or_else(|e| panic!("cannot build the vessel/shore namespaces: {e}")))
+    }
+
+    /// The vessel's namespace (for [`NodeProcess::start_in`]).
+    pub fn vessel(&self) -> &str {
+        &self.vessel
+    }
+
+    /// The shore post's namespace.
+    pub fn shore(&self) -> &str {
+        &self.shore
+    }
+
+    /// Cuts the link: both veth ends down (`netns_link VESSEL SHORE down`).
+    pub fn cut(&self) {
+        netns_sh("netns_link", &[&self.vessel, &self.shore, "down"]).unwrap_or_else(|e| panic!("{e}"));
+    }
+
+    /// Restores the link: both veth ends up again.
+    pub fn restore(&self) {
+        netns_sh("netns_link", &[&self.vessel, &self.shore, "up"]).unwrap_or_else(|e| panic!("{e}"));
+    }
+
+    /// Both veth ends up and with carrier.
+    pub fn link_is_up(&self) -> bool {
+        [(&self.vessel, Self::VESSEL_VETH), (&self.shore, Self::SHORE_VETH)].iter().all(|(ns, dev)| {
+            Command::new("ip")
+                .args(["-n", ns, "-o", "link", "show", "dev", dev])
+                .output()
+                .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).contains(",LOWER_UP"))
+        })
+    }
+
+    /// The links of a namespace besides lo (`netns_foreign_links`).
+    pub fn links(ns: &str) -> Vec<String> {
+        Command::new("ip")
+            .args(["-n", ns, "-o", "link", "show"])
+            .output()
+            .map(|o| {
+                String::from_utf8_lossy(&o.stdout)
+                    .lines()
+                    .filter_map(|l| l.split(": ").nth(1))
+                    .map(|n| n.split('@').next().unwrap_or(n).to_owned())
+                    .filter(|n| n != "lo")
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+}
+
+impl VethPair {
+    /// `<tmp>/usvveth-<pid>-<n>.netns`: the namespace inodes of the pair.
+    /// A namespace made from inside `ip netns exec` (as test-all.sh runs the
+    /// tests) is mounted under its name only in this process's mount
+    /// namespace: were this process killed, another could not reach it by
+    /// name, but can find the processes left inside by inode.
+    fn sidecar(&self) -> PathBuf {
+        std::env::temp_dir().join(format!("{}.netns", self.vessel.replacen("usvveth-v", "usvveth-", 1)))
+    }
+
+    fn write_sidecar(&self) {
+        use std::os::unix::fs::MetadataExt;
+        let inodes: Vec<String> = [&self.vessel, &self.shore]
+            .iter()
+            .filter_map(|ns| std::fs::metadata(format!("/run/netns/{ns}")).ok().map(|m| m.ino().to_string()))
+            .collect();
+        let _ = std::fs::write(self.sidecar(), inodes.join(" "));
+    }
+}
+
+impl Drop for VethPair {
+    fn drop(&mut self) {
+        if let Err(e) = netns_sh("netns_pair_down", &[&self.vessel, &self.shore]) {
+            eprintln!("removing the vessel/shore namespaces: {e}");
+        }
+        let _ = std::fs::remove_file(self.sidecar());
+    }
+}
+
+/// Every network namespace, by name.
+pub fn netns_list() -> Vec<String> {
+    Command::new("ip")
+        .args(["netns", "list"])
+        .output()
+        .map(|o| {
+            String::from_utf8_lossy(&o.stdout)
+                .lines()
+                .filter_map(|l| l.split_whitespace().next())
+                .map(str::to_owned)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// The pid of the test process in a name `usvveth-[vs]<pid>-<n>...`.
+fn pair_owner(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix("usvveth-")?;
+    let rest = rest.strip_prefix('v').or_else(|| rest.strip_prefix('s')).unwrap_or(rest);
+    rest.split('-').next()?.parse().ok()
+}
+
+/// Removes what test processes killed before their [`VethPair`] was
+/// dropped left behind: the processes still inside their namespaces
+/// (found by namespace inode, SIGKILL), and the names.
+fn remove_stale_pairs() {
+    if let Ok(entries) = std::fs::read_dir(std::env::temp_dir()) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if !name.starts_with("usvveth-") || !name.ends_with(".netns") {
+                continue;
+            }
+            if pair_owner(&name).is_none_or(process_alive) {
+                continue;
+            }
+            let inodes: Vec<String> = std::fs::read_to_string(e.path())
+                .unwrap_or_default()
+                .split_whitespace()
+                .map(|i| format!("net:[{i}]"))
+                .collect();
+            for pid in std::fs::read_dir("/proc").into_iter().flatten().flatten() {
+                let Some(pid) = pid.file_name().to_str().and_then(|p| p.parse::<i64>().ok()) else { continue };
+                let ns = std::fs::read_link(format!("/proc/{pid}/ns/net")).unwrap_or_default();
+                if inodes.iter().any(|i| ns.as_os_str() == i.as_str()) {
+                    send_signal(pid, 9);
+                }
+            }
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+    for ns in netns_list() {
+        if pair_owner(&ns).is_some_and(|pid| !process_alive(pid)) {
+            let _ = netns_sh("netns_down", &[&ns]);
+        }
+    }
 }

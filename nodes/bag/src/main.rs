@@ -80,6 +80,11 @@ enum What {
         /// --use-sim-time then run on it); a recorded /clock is not played.
         #[arg(long)]
         clock: bool,
+        /// Play topic OLD as NEW (`OLD:=NEW`, repeatable; names as for --topic),
+        /// as `ros2 bag play --remap`: a bag recorded before a topic was
+        /// renamed still drives today's graph.
+        #[arg(long = "remap", value_name = "OLD:=NEW")]
+        remaps: Vec<String>,
     },
     /// Summarise a recorded voyage as JSON: XTE and deviation from the plan,
     /// alerts raised and cleared, controller modes, segments, rudder, plan.
@@ -119,9 +124,11 @@ fn main() {
     let result = match args.what {
         What::Record { common, output, topics, duration } => record::run(&common, &output, &topics, duration),
         What::Info { bag } => info::run(&bag),
-        What::Play { common, bag, rate, looping, topics, wait_for_subscribers, delay, clock } => {
-            play::run(&common, &bag, &play::Options { rate, looping, topics, wait_for_subscribers, delay, clock })
-        }
+        What::Play { common, bag, rate, looping, topics, wait_for_subscribers, delay, clock, remaps } => play::run(
+            &common,
+            &bag,
+            &play::Options { rate, looping, topics, wait_for_subscribers, delay, clock, remaps },
+        ),
         What::Summary { bag, out, namespace } => summary(&bag, out.as_deref(), &namespace),
         What::Plot { bag, out, namespace } => plot(&bag, &out, &namespace),
     };

@@ -25,6 +25,8 @@ pub struct Options {
     /// Publish the bag's time on `/clock` (as `ros2 bag play --clock`), so
     /// that nodes on simulated time run at the bag's pace, whatever --rate.
     pub clock: bool,
+    /// `OLD:=NEW` topic renames.
+    pub remaps: Vec<String>,
 }
 
 /// How often /clock is published between messages, in real time: nodes'
@@ -65,6 +67,16 @@ pub fn run(common: &usv_node::CommonArgs, path: &Path, opts: &Options) -> Result
     }
     let bag = BagReader::open(path).map_err(|e| e.to_string())?;
     let wanted: Vec<String> = opts.topics.iter().map(|t| crate::absolute_name(&common.namespace, t)).collect();
+    let mut remaps: Vec<(String, String)> = Vec::new();
+    for r in &opts.remaps {
+        let Some((old, new)) = r.split_once(":=").filter(|(o, n)| !o.is_empty() && !n.is_empty()) else {
+            return Err(format!("--remap {r:?}: give OLD:=NEW"));
+        };
+        remaps.push((crate::absolute_name(&common.namespace, old), crate::absolute_name(&common.namespace, new)));
+    }
+    let played_name = |recorded: &str| -> String {
+        remaps.iter().find(|(o, _)| o == recorded).map_or_else(|| recorded.to_owned(), |(_, n)| n.clone())
+    };
     let (all, errors) = bag.messages_by_time();
     // A bag whose recorder was killed: play what its finished chunks hold.
     for e in &errors {
@@ -97,13 +109,13 @@ pub fn run(common: &usv_node::CommonArgs, path: &Path, opts: &Options) -> Result
                 c.message_encoding
             ));
         }
-        let topic = match played.iter().position(|p| p.name == c.topic) {
+        let name = played_name(&c.topic);
+        let topic = match played.iter().position(|p| p.name == name) {
             Some(i) => {
                 if played[i].type_name != c.type_name {
                     return Err(format!(
-                        "{}: topic {} has two types, {} and {}",
+                        "{}: topic {name} has two types, {} and {}",
                         path.display(),
-                        c.topic,
                         played[i].type_name,
                         c.type_name
                     ));
@@ -113,7 +125,7 @@ pub fn run(common: &usv_node::CommonArgs, path: &Path, opts: &Options) -> Result
             None => {
                 let (qos, qos_from) = match vessel_bag::qos::playback_qos(&c.offered_qos_profiles) {
                     Some(q) => (q, "bag"),
-                    None => match crate::table_topic(&common.namespace, &c.topic) {
+                    None => match crate::table_topic(&common.namespace, &name) {
                         Some(t) => (t.qos, "topic table"),
                         None => (DEFAULT_QOS, "default"),
                     },
@@ -121,13 +133,16 @@ pub fn run(common: &usv_node::CommonArgs, path: &Path, opts: &Options) -> Result
                 let (pkg, ty) = split_type(&c.type_name).ok_or_else(|| {
                     format!("{}: topic {}: type {:?} is not pkg/msg/Type", path.display(), c.topic, c.type_name)
                 })?;
-                let ros_name = Name::parse(&c.topic).map_err(|e| format!("topic name {}: {e:?}", c.topic))?;
+                let ros_name = Name::parse(&name).map_err(|e| format!("topic name {name}: {e:?}"))?;
                 let topic = handle
                     .node
                     .create_topic(&ros_name, MessageTypeName::new(pkg, ty), &usv_node::dds::qos_profile(&qos))
-                    .map_err(|e| format!("topic {}: {e:?}", c.topic))?;
+                    .map_err(|e| format!("topic {name}: {e:?}"))?;
+                if name != c.topic {
+                    tracing::info!(recorded = %c.topic, played = %name, "remapped");
+                }
                 played.push(Played {
-                    name: c.topic.clone(),
+                    name: name.clone(),
                     type_name: c.type_name.clone(),
                     qos,
                     qos_from,

@@ -73,6 +73,20 @@ impl NodeHandle {
         Ok(NodeHandle { node, context, namespace: args.namespace.clone(), name: name.to_owned() })
     }
 
+    /// A second node of the same name in another namespace, on this node's
+    /// participant: a shore post watching several vessels is one DDS
+    /// participant, not one per vessel.
+    pub fn sibling(&self, namespace: &str) -> Result<NodeHandle, crate::StartError> {
+        let dds = |e: String| crate::StartError::Dds(e);
+        let node_name = NodeName::new(namespace, &self.name)
+            .map_err(|e| dds(format!("node name {namespace}/{}: {e:?}", self.name)))?;
+        let node = self
+            .context
+            .new_node(node_name, NodeOptions::new().enable_rosout(true).start_parameter_services(false))
+            .map_err(|e| dds(format!("{e:?}")))?;
+        Ok(NodeHandle { node, context: self.context.clone(), namespace: namespace.to_owned(), name: self.name.clone() })
+    }
+
     fn ros_topic<M: RosMessage>(&mut self, topic: &Topic<M>) -> Result<rustdds::Topic, crate::StartError> {
         let name =
             Name::parse(topic.name).map_err(|e| crate::StartError::Dds(format!("topic name {}: {e:?}", topic.name)))?;

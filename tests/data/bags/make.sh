@@ -29,8 +29,9 @@ bags=(
   "current-step-300s|current-step|300|Calm water, then at 150 s a 1 kn current across the first leg at once: the drift estimate converging, the XTE peak and the recovery"
 )
 params_rel=tests/scenarios/params/sea-trial
-topics="sensors/gnss/fix sensors/gnss/velocity sensors/heading sensors/water_speed sensors/wind sensors/rudder sensors/health shore/command nav/cg nav/drift plan/trajectory control/status control/rudder_order control/heading_order alarms/state alarms/deviation"
-rate=25
+topics="sensors/gnss/fix sensors/gnss/velocity sensors/heading sensors/water_speed sensors/wind sensors/rudder sensors/health control/command nav/cg nav/drift plan/trajectory control/status control/rudder_order control/heading_order alarms/state alarms/deviation"
+# 10, not faster: the recording must be of a graph that kept up.
+rate=10
 domain=${ROS_DOMAIN_ID:-77}
 python=${USV_PYTHON:-$repo/.venv/bin/python}
 
@@ -71,7 +72,7 @@ for entry in "${bags[@]}"; do
     echo "vessel graph parameters \`$params_rel/\` (the planner plans"
     echo "\`tests/scenarios/routes/sea-trial.csv\` for the example 2 100 TEU container ship"
     echo "at 10 m draught, plan id \`sea-trial\`). Sailed at ${rate}× real time on simulated"
-    echo "time, track control engaged from \"shore\" by run-scenario.sh (usv-command track)."
+    echo "time, track control engaged from \"shore\" by run-scenario.sh (shore-post through vessel-link; the bag has what vessel-link passed on, control/command)."
     echo
     echo "Made by \`tests/data/bags/make.sh $name\` on $(date -u +%Y-%m-%d), which ran"
     echo "(release binaries; the bin dir given as \`target/release\`):"
@@ -101,7 +102,7 @@ for entry in "${bags[@]}"; do
     "$bin_dir/vessel-bag" info "$out/bag" | sed "s#$out/##"
     echo '```'
     echo
-    echo "Replayed by \`tests/replay.rs\`: the recorded sensor inputs and shore/command"
+    echo "Replayed by \`tests/replay.rs\`: the recorded sensor inputs and control/command"
     echo "through cg_reducer, drift_estimator, planner, track_controller and"
     echo "deviation_alarm on the bag's /clock, outputs compared with the recorded ones."
     echo "Made by this project; licence as the repository (Apache-2.0)."

@@ -19,6 +19,7 @@
 
 use serde::{Deserialize, Serialize};
 use usv_msgs::builtin_interfaces::Time;
+use usv_msgs::usv::Alert as AlertMsg;
 
 /// BAM priority, in increasing order of urgency.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -26,6 +27,26 @@ pub enum Priority {
     Caution,
     Warning,
     Alarm,
+}
+
+impl Priority {
+    /// The priority of a wire code (Alert.PRIORITY_*); None for any other value.
+    pub fn from_code(code: u8) -> Option<Priority> {
+        match code {
+            AlertMsg::PRIORITY_CAUTION => Some(Priority::Caution),
+            AlertMsg::PRIORITY_WARNING => Some(Priority::Warning),
+            AlertMsg::PRIORITY_ALARM => Some(Priority::Alarm),
+            _ => None,
+        }
+    }
+
+    pub fn code(self) -> u8 {
+        match self {
+            Priority::Caution => AlertMsg::PRIORITY_CAUTION,
+            Priority::Warning => AlertMsg::PRIORITY_WARNING,
+            Priority::Alarm => AlertMsg::PRIORITY_ALARM,
+        }
+    }
 }
 
 /// BAM alert state.
@@ -78,6 +99,60 @@ pub enum AlertKind {
     TrackControl,
     /// The track controller steers on dead reckoning (position lost).
     DeadReckoning,
+    /// No heartbeat from the post in command (vessel-link, on alarms/conditions).
+    LinkLost,
+    /// A kind of another monitor's condition that this build has no name
+    /// for, carried with its wire code. A monitor newer than the alarm (AIS
+    /// CPA/TCPA, depth, ...) must still reach the operator: the kind only
+    /// labels an alert, the BAM handling does not depend on it, so refusing
+    /// an unknown kind would drop an alarm over its label.
+    External(u8),
+}
+
+impl AlertKind {
+    /// The kind of a wire code (Alert.KIND_*); never fails, see [`AlertKind::External`].
+    pub fn from_code(code: u8) -> AlertKind {
+        use AlertKind::*;
+        match code {
+            AlertMsg::KIND_DEVIATION => Deviation,
+            AlertMsg::KIND_CROSS_TRACK => CrossTrack,
+            AlertMsg::KIND_COURSE_DIFFERENCE => CourseDifference,
+            AlertMsg::KIND_TIME_LAG => TimeLag,
+            AlertMsg::KIND_EARLY_COURSE_CHANGE => EarlyCourseChange,
+            AlertMsg::KIND_WHEEL_OVER => WheelOver,
+            AlertMsg::KIND_END_OF_TRACK => EndOfTrack,
+            AlertMsg::KIND_POSITION_LOST => PositionLost,
+            AlertMsg::KIND_HEADING_LOST => HeadingLost,
+            AlertMsg::KIND_LOG_LOST => LogLost,
+            AlertMsg::KIND_STALE_PLAN => StalePlan,
+            AlertMsg::KIND_TRACK_CONTROL => TrackControl,
+            AlertMsg::KIND_DEAD_RECKONING => DeadReckoning,
+            AlertMsg::KIND_LINK_LOST => LinkLost,
+            other => External(other),
+        }
+    }
+
+    /// The wire code (Alert.KIND_*).
+    pub fn code(self) -> u8 {
+        use AlertKind::*;
+        match self {
+            Deviation => AlertMsg::KIND_DEVIATION,
+            CrossTrack => AlertMsg::KIND_CROSS_TRACK,
+            CourseDifference => AlertMsg::KIND_COURSE_DIFFERENCE,
+            TimeLag => AlertMsg::KIND_TIME_LAG,
+            EarlyCourseChange => AlertMsg::KIND_EARLY_COURSE_CHANGE,
+            WheelOver => AlertMsg::KIND_WHEEL_OVER,
+            EndOfTrack => AlertMsg::KIND_END_OF_TRACK,
+            PositionLost => AlertMsg::KIND_POSITION_LOST,
+            HeadingLost => AlertMsg::KIND_HEADING_LOST,
+            LogLost => AlertMsg::KIND_LOG_LOST,
+            StalePlan => AlertMsg::KIND_STALE_PLAN,
+            TrackControl => AlertMsg::KIND_TRACK_CONTROL,
+            DeadReckoning => AlertMsg::KIND_DEAD_RECKONING,
+            LinkLost => AlertMsg::KIND_LINK_LOST,
+            External(code) => code,
+        }
+    }
 }
 
 /// One alert as published: the BAM record plus the measured value.
@@ -115,6 +190,23 @@ pub(crate) struct Slot {
     /// Start of the present unacknowledged period (escalation timer).
     pub unack_since: Time,
     pub silenced_at: Time,
+    /// Set for a condition of another monitor (alarms/conditions): the
+    /// engine does not evaluate it, the source raises and clears it.
+    pub source: Option<Source>,
+}
+
+/// The monitor behind an external condition, for the silent-source watch.
+#[derive(Debug, Clone)]
+pub(crate) struct Source {
+    pub name: String,
+    /// Engine time of the source's last message about the condition: the
+    /// source's own stamp is on another clock.
+    pub last_seen: Time,
+    /// The text as the source sent it, without the silent suffix.
+    pub text: String,
+    /// The silent suffix is on the alert's text (put on once, not counted up,
+    /// so that a silent source does not change the list every tick).
+    pub silent: bool,
 }
 
 /// What the engine evaluated for one alert id in one step.
@@ -162,6 +254,7 @@ impl Slot {
             condition: false,
             unack_since: now,
             silenced_at: now,
+            source: None,
         }
     }
 
@@ -201,6 +294,35 @@ impl Slot {
             self.alert.raised_at = now;
         }
         self.set_state(next, now);
+        true
+    }
+
+    /// A source raises its condition with another priority than before.
+    /// True when it did. Called before [`Slot::apply`] of the same condition.
+    pub fn reprioritise(&mut self, p: Priority, now: Time) -> bool {
+        if p == self.alert.base_priority {
+            return false;
+        }
+        let shown = self.alert.priority;
+        self.alert.base_priority = p;
+        self.alert.escalated &= p == Priority::Warning;
+        self.alert.priority = if self.alert.escalated { Priority::Alarm } else { p };
+        self.alert.changed_at = now;
+        use AlertState::*;
+        match self.alert.state {
+            // More urgent than what the operator acknowledged is a new
+            // announcement: it has to be seen and acknowledged again.
+            ActiveAcknowledged if p > shown => {
+                self.alert.state = ActiveUnacknowledged;
+                self.alert.acknowledged_by.clear();
+                self.unack_since = now;
+            }
+            // Cautions have no acknowledgement (see the module comment).
+            ActiveUnacknowledged | ActiveSilenced if p == Priority::Caution => self.alert.state = ActiveAcknowledged,
+            // `apply` then raises it as a caution is raised, from normal.
+            RectifiedUnacknowledged if p == Priority::Caution => self.set_state(Normal, now),
+            _ => {}
+        }
         true
     }
 

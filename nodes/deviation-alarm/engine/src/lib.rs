@@ -39,6 +39,40 @@
 //!   is), falling back to the plan time now when the position is lost.
 //! - While the position is lost, the position-based alerts keep their state
 //!   (the loss itself is alarmed); with no plan in force they clear.
+//!
+//! Conditions of other monitors (`Input::Condition`, alarms/conditions:
+//! vessel-link's `link_lost`, later the safety monitors) are alerts of the
+//! same list, under the same BAM rules (acknowledgement, silence, re-alarm,
+//! escalation of a warning); the engine does not evaluate them, their source
+//! raises and clears them:
+//! - A condition is refused (`Output::Rejected`) with an empty or over-long
+//!   id, an id of the alarm's own alerts (the table above; they would fight
+//!   over one BAM record), a priority that is no Alert.PRIORITY_*, a value or
+//!   limit not finite, or from another source than the one whose active
+//!   alert it names (a monitor clears only its own alarm). An unknown kind is
+//!   kept ([`AlertKind::External`]), not refused. A clear of an id not in the
+//!   list is no change (a source announces its clear conditions at start).
+//! - The source's text, value, limit, priority and kind are taken at every
+//!   message. A change of priority (or kind) changes the list and so its
+//!   stamp; a new text, value or limit alone does not, as for the alarm's own
+//!   alerts — vessel-link counts the seconds without heartbeat in its text,
+//!   which would otherwise restamp the list at every re-send — and goes out
+//!   with the next change. A raise of a priority above the one acknowledged
+//!   asks for acknowledgement again.
+//! - Sources re-send their active conditions every few seconds. An active
+//!   condition not heard of for `condition_timeout_s` stays active — a
+//!   monitor that went silent must not clear its alarm by going silent — and
+//!   its text gets, once, the suffix "(source <name> silent for N s)"
+//!   (`Output::SourceSilent`); the next message of the source takes it off
+//!   (`Output::SourceBack`). Both are changes of the list: the operator is
+//!   to see them.
+//!
+//! The list (`Output::Alerts`) is given out when it changes — an alert's
+//! state or priority, a silent mark, the plan in force — with `stamp` = that time,
+//! and again unchanged, same stamp, every `republish_period_s`: the stamp is
+//! the time of the last change of the list, never of sending, so that a
+//! shore post back from a link loss can compare it with the one the vessel
+//! heartbeat declares.
 
 pub mod alert;
 pub mod params;
@@ -46,11 +80,11 @@ pub mod params;
 pub use alert::{Alert, AlertKind, AlertState, Priority, Refusal};
 pub use params::{Params, ParamsError};
 
-use alert::{Condition, Slot, hysteresis};
+use alert::{Condition, Slot, Source, hysteresis};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use usv_msgs::builtin_interfaces::Time;
-use usv_msgs::usv::{CgState, ControlStatus, SensorHealth, Trajectory};
+use usv_msgs::usv::{AlertCondition, CgState, ControlStatus, SensorHealth, Trajectory};
 use usv_navmath::GeoPoint;
 use usv_navmath::angle::angle_diff;
 use usv_navmath::rhumb::rhumb_inverse;
@@ -59,6 +93,36 @@ use usv_plan::Plan;
 /// Stream names in sensors/health.
 pub const HEADING_STREAM: &str = "sensors/heading";
 pub const WATER_SPEED_STREAM: &str = "sensors/water_speed";
+
+/// Ids of the alarm's own alerts and the prefixes of its per-waypoint ones
+/// (the table of the crate comment), which no other monitor may take.
+const OWN_IDS: [&str; 11] = [
+    "deviation",
+    "xte",
+    "course_difference",
+    "time_lag",
+    "end_of_track",
+    "position_lost",
+    "heading_lost",
+    "log_lost",
+    "stale_plan",
+    "track_control",
+    "dead_reckoning",
+];
+const OWN_PREFIXES: [&str; 2] = ["early_course_change/", "wheel_over/"];
+
+/// True for an id of one of the alarm's own alerts.
+pub fn is_own_alert_id(id: &str) -> bool {
+    OWN_IDS.contains(&id) || OWN_PREFIXES.iter().any(|p| id.starts_with(p))
+}
+
+/// Bounds on what another monitor may put in the list: ids as long as the
+/// alarm's own, a text for one line of a display, and a cap on the number of
+/// external alerts so that a source inventing ids cannot grow the list
+/// (and every alarms/state sample) without end.
+pub const MAX_CONDITION_ID_BYTES: usize = 64;
+pub const MAX_CONDITION_TEXT_CHARS: usize = 200;
+pub const MAX_EXTERNAL_ALERTS: usize = 64;
 
 /// What the engine is given.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,7 +135,9 @@ pub enum Input {
     SensorHealth(SensorHealth),
     /// The track controller's state (control/status).
     ControlStatus(Box<ControlStatus>),
-    /// Acknowledge an alert (shore/alarm_ack).
+    /// A condition of another monitor (alarms/conditions).
+    Condition(Box<AlertCondition>),
+    /// Acknowledge an alert (alarms/ack: the post in command's, passed on by vessel-link).
     Ack { alert_id: String, by: String },
     /// Silence an alert for `realarm_period_s`.
     Silence { alert_id: String },
@@ -82,7 +148,11 @@ pub enum Input {
 /// The alert list: every alert not in the normal state, by id.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AlertList {
+    /// Time of the last change of the list (not of sending: a re-sent list keeps it).
     pub stamp: Time,
+    /// The plan in force the alerts were checked against (empty / 0 when none).
+    pub plan_id: String,
+    pub plan_revision: u32,
     pub alerts: Vec<Alert>,
 }
 
@@ -101,6 +171,10 @@ pub struct AlertSummary {
     pub unacknowledged: u32,
     /// Highest priority among active alerts.
     pub highest: Option<Priority>,
+    /// Alerts of other monitors in the list, and how many of them have a
+    /// silent source.
+    pub external: u32,
+    pub silent_sources: u32,
 }
 
 /// One CG checked against the plan (for the controller and the shore).
@@ -150,14 +224,20 @@ pub struct Deviation {
 /// What the engine returns.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Output {
-    /// The full alert list, whenever a state or priority changed.
+    /// The full alert list when it changed, and again unchanged (same
+    /// stamp) every `republish_period_s`.
     Alerts(AlertList),
     /// Every `summary_period_s`.
     Summary(AlertSummary),
     /// For every CG checked against a plan in force.
     Deviation(Deviation),
-    /// An input not used, and why (bad plan, bad CG, refused ack/silence).
+    /// An input not used, and why (bad plan, bad CG, bad condition, refused ack/silence).
     Rejected { what: String, reason: String },
+    /// The source of an active external condition was not heard of for
+    /// `condition_timeout_s`: the alert stays, its text says so.
+    SourceSilent { alert_id: String, source: String, silent_s: f64 },
+    /// The source of a condition marked silent spoke again after `silent_s`.
+    SourceBack { alert_id: String, source: String, silent_s: f64 },
 }
 
 impl Output {
@@ -166,6 +246,7 @@ impl Output {
         match self {
             Output::Alerts(l) => l.alerts.iter().all(|a| a.value.is_finite() && a.limit.is_finite()),
             Output::Summary(_) | Output::Rejected { .. } => true,
+            Output::SourceSilent { silent_s, .. } | Output::SourceBack { silent_s, .. } => silent_s.is_finite(),
             Output::Deviation(d) => deviation_numbers(d).iter().all(|v| v.is_finite()),
         }
     }
@@ -215,6 +296,9 @@ pub struct Engine {
     control: Option<(Time, ControlStatus)>,
     slots: BTreeMap<String, Slot>,
     last_summary: Option<Time>,
+    /// The list last given out and when it was last sent, for the re-sends.
+    last_list: Option<AlertList>,
+    last_sent: Time,
 }
 
 fn minutes(s: f64) -> f64 {
@@ -234,6 +318,8 @@ impl Engine {
             control: None,
             slots: BTreeMap::new(),
             last_summary: None,
+            last_list: None,
+            last_sent: Time::default(),
         })
     }
 
@@ -289,11 +375,37 @@ impl Engine {
                 Some(Err(r)) => out.push(refused("silence", &alert_id, r)),
                 None => out.push(refused("silence", &alert_id, Refusal::UnknownAlert)),
             },
+            Input::Condition(c) => match self.ingest_condition(&c, now, &mut out) {
+                Ok(ch) => changed |= ch,
+                Err(reason) => out.push(Output::Rejected {
+                    what: format!(
+                        "condition {} from {}",
+                        c.id.chars().take(MAX_CONDITION_ID_BYTES).collect::<String>(),
+                        source_name(&c.source)
+                    ),
+                    reason,
+                }),
+            },
             Input::Tick => {}
         }
         changed |= self.evaluate(now);
+        changed |= self.watch_sources(now, &mut out);
+        let (plan_id, plan_revision) =
+            self.plan.as_ref().map_or((String::new(), 0), |p| (p.plan_id.clone(), p.revision));
+        // The plan is part of the list's content; the first step gives out the (empty) list a late joiner needs.
+        changed |= self.last_list.as_ref().is_none_or(|l| l.plan_id != plan_id || l.plan_revision != plan_revision);
         if changed {
-            out.push(Output::Alerts(AlertList { stamp: now, alerts: self.alerts() }));
+            let list = AlertList { stamp: now, plan_id, plan_revision, alerts: self.alerts() };
+            self.last_list = Some(list.clone());
+            self.last_sent = now;
+            out.push(Output::Alerts(list));
+        } else if let Some(list) = &self.last_list {
+            // Also after the clock went back (replay, simulation restarted): re-send rather than fall silent.
+            let since = now.seconds_since(self.last_sent);
+            if since >= self.params.republish_period_s || since < 0.0 {
+                self.last_sent = now;
+                out.push(Output::Alerts(list.clone()));
+            }
         }
         let due = self.last_summary.is_none_or(|t| now.seconds_since(t) >= self.params.summary_period_s);
         if due {
@@ -316,7 +428,107 @@ impl Engine {
             active_cautions: count(Priority::Caution),
             unacknowledged: self.slots.values().filter(|s| s.alert.state.is_unacknowledged()).count() as u32,
             highest: active.iter().map(|a| a.priority).max(),
+            external: self.slots.values().filter(|s| s.source.is_some() && s.alert.state != AlertState::Normal).count()
+                as u32,
+            silent_sources: self
+                .slots
+                .values()
+                .filter(|s| s.source.as_ref().is_some_and(|src| src.silent) && s.alert.state != AlertState::Normal)
+                .count() as u32,
         }
+    }
+
+    /// Applies one condition of another monitor; true when the list changed.
+    fn ingest_condition(&mut self, c: &AlertCondition, now: Time, out: &mut Vec<Output>) -> Result<bool, String> {
+        let id = c.id.as_str();
+        if id.is_empty() {
+            return Err("empty id".into());
+        }
+        if id.len() > MAX_CONDITION_ID_BYTES {
+            return Err(format!("id of {} bytes, more than {MAX_CONDITION_ID_BYTES}", id.len()));
+        }
+        if is_own_alert_id(id) {
+            return Err("the id is one of the deviation alarm's own alerts".into());
+        }
+        let priority =
+            Priority::from_code(c.priority).ok_or_else(|| format!("priority {} is no Alert.PRIORITY_*", c.priority))?;
+        if !c.value.is_finite() || !c.limit.is_finite() {
+            return Err(format!("value {} or limit {} not finite", c.value, c.limit));
+        }
+        let source = source_name(&c.source);
+        let text: String = c.text.chars().take(MAX_CONDITION_TEXT_CHARS).collect();
+        let externals = self.slots.values().filter(|s| s.source.is_some()).count();
+        let slot = match self.slots.get_mut(id) {
+            Some(slot) => slot,
+            // Nothing to clear: a source announces its clear conditions too.
+            None if !c.active => return Ok(false),
+            None if externals >= MAX_EXTERNAL_ALERTS => {
+                return Err(format!("already {MAX_EXTERNAL_ALERTS} alerts of other monitors in the list"));
+            }
+            None => {
+                let first = Condition {
+                    id: id.to_owned(),
+                    kind: AlertKind::from_code(c.kind),
+                    priority,
+                    active: Some(false),
+                    value: c.value,
+                    limit: c.limit,
+                    text: text.clone(),
+                };
+                self.slots.entry(id.to_owned()).or_insert_with(|| Slot::new(&first, now))
+            }
+        };
+        let src = slot.source.get_or_insert_with(|| Source {
+            name: source.clone(),
+            last_seen: now,
+            text: text.clone(),
+            silent: false,
+        });
+        if slot.alert.state.is_active() && src.name != source {
+            return Err(format!("the alert is raised by {}", src.name));
+        }
+        let was_silent = std::mem::replace(&mut src.silent, false);
+        let silent_s = now.seconds_since(src.last_seen);
+        src.name.clone_from(&source);
+        src.last_seen = now;
+        src.text.clone_from(&text);
+        if was_silent {
+            out.push(Output::SourceBack { alert_id: id.to_owned(), source, silent_s });
+        }
+        let kind = AlertKind::from_code(c.kind);
+        let mut changed = was_silent || slot.alert.kind != kind;
+        slot.alert.kind = kind;
+        if c.active {
+            changed |= slot.reprioritise(priority, now);
+        }
+        let cond = Condition {
+            id: id.to_owned(),
+            kind,
+            priority,
+            active: Some(c.active),
+            value: c.value,
+            limit: c.limit,
+            text,
+        };
+        changed |= slot.apply(&cond, now);
+        Ok(changed)
+    }
+
+    /// Marks, once, the active external conditions whose source fell silent.
+    fn watch_sources(&mut self, now: Time, out: &mut Vec<Output>) -> bool {
+        let mut changed = false;
+        for (id, slot) in self.slots.iter_mut() {
+            let Some(src) = slot.source.as_mut() else { continue };
+            let silent_s = now.seconds_since(src.last_seen);
+            if !slot.condition || src.silent || silent_s <= self.params.condition_timeout_s {
+                continue;
+            }
+            src.silent = true;
+            slot.alert.text = format!("{} (source {} silent for {silent_s:.0} s)", src.text, src.name);
+            out.push(Output::SourceSilent { alert_id: id.clone(), source: src.name.clone(), silent_s });
+            changed = true;
+        }
+        changed
     }
 
     /// Stores a valid CG and checks it against the plan.
@@ -424,13 +636,15 @@ impl Engine {
         let mut changed = false;
         let mut seen: Vec<String> = Vec::with_capacity(conds.len());
         for c in &conds {
+            debug_assert!(is_own_alert_id(&c.id), "{} missing from OWN_IDS", c.id);
             seen.push(c.id.clone());
             let slot = self.slots.entry(c.id.clone()).or_insert_with(|| Slot::new(c, now));
             changed |= slot.apply(c, now);
         }
-        // Ids no longer evaluated (a turn of a replaced plan) are cleared.
+        // Ids no longer evaluated (a turn of a replaced plan) are cleared;
+        // other monitors' conditions are theirs to clear.
         for (id, slot) in self.slots.iter_mut() {
-            if !seen.contains(id) {
+            if slot.source.is_none() && !seen.contains(id) {
                 let gone = Condition {
                     id: id.clone(),
                     kind: slot.alert.kind,
@@ -443,7 +657,8 @@ impl Engine {
                 changed |= slot.apply(&gone, now);
             }
         }
-        self.slots.retain(|id, s| s.alert.state != AlertState::Normal || seen.contains(id));
+        // An external condition back to normal is forgotten: its source raises it anew.
+        self.slots.retain(|id, s| s.alert.state != AlertState::Normal || (s.source.is_none() && seen.contains(id)));
         for slot in self.slots.values_mut() {
             changed |= slot.tick(now, self.params.realarm_period_s, self.params.escalation_time_s);
         }
@@ -730,6 +945,10 @@ impl Engine {
         }
         v
     }
+}
+
+fn source_name(name: &str) -> String {
+    if name.is_empty() { "unnamed".to_owned() } else { name.chars().take(64).collect() }
 }
 
 fn refused(what: &str, id: &str, r: Refusal) -> Output {

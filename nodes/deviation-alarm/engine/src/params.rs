@@ -68,6 +68,14 @@ pub struct Params {
     /// Plan points within ± this of the present plan time are searched for
     /// the track abeam the CG \[s\], > 0. Default 600 s.
     pub track_search_window_s: f64,
+    /// An active condition of another monitor (alarms/conditions) not
+    /// re-sent for this long \[s\], > 0, is marked "source silent" and stays
+    /// active (sources re-send every few seconds). Default 15 s.
+    pub condition_timeout_s: f64,
+    /// The unchanged alert list is re-sent this often (same stamp) \[s\], > 0,
+    /// so that a post that lost the link, or a lost sample, is made good
+    /// without waiting for the next change. Default 5 s.
+    pub republish_period_s: f64,
 }
 
 impl Default for Params {
@@ -95,6 +103,8 @@ impl Default for Params {
             startup_grace_s: 10.0,
             summary_period_s: 10.0,
             track_search_window_s: 600.0,
+            condition_timeout_s: 15.0,
+            republish_period_s: 5.0,
         }
     }
 }
@@ -158,6 +168,8 @@ impl Params {
             ("control_status_stale_s", p.control_status_stale_s, true),
             ("summary_period_s", p.summary_period_s, true),
             ("track_search_window_s", p.track_search_window_s, true),
+            ("condition_timeout_s", p.condition_timeout_s, true),
+            ("republish_period_s", p.republish_period_s, true),
         ] {
             if positive {
                 check(field, v, v > 0.0, "> 0")?;

@@ -5,6 +5,7 @@ mod common;
 use common::{cg, health, plan, time};
 use deviation_alarm_engine::{Engine, Input, Output, Params};
 use proptest::prelude::*;
+use usv_msgs::usv::AlertCondition;
 
 fn any_f64() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -19,12 +20,27 @@ fn any_f64() -> impl Strategy<Value = f64> {
 
 #[derive(Debug, Clone)]
 enum Op {
-    Cg { t: f64, lat: f64, lon: f64, x: f64, cog: f64, sog: f64, hdg_age: f64, stamp_off: f64 },
-    Plan { corrupt: usize, v: f64, field: u8 },
+    Cg {
+        t: f64,
+        lat: f64,
+        lon: f64,
+        x: f64,
+        cog: f64,
+        sog: f64,
+        hdg_age: f64,
+        stamp_off: f64,
+    },
+    Plan {
+        corrupt: usize,
+        v: f64,
+        field: u8,
+    },
     Health(bool, bool, f64),
     Ack(u8),
     Silence(u8),
     Tick(f64),
+    /// A condition of another monitor: id (of `COND_IDS`), priority, kind, active, value, limit.
+    Condition(u8, u8, u8, bool, f64, f64),
 }
 
 fn op() -> impl Strategy<Value = Op> {
@@ -33,13 +49,17 @@ fn op() -> impl Strategy<Value = Op> {
             .prop_map(|(t, lat, lon, x, cog, sog, hdg_age, stamp_off)| Op::Cg { t, lat, lon, x, cog, sog, hdg_age, stamp_off }),
         1 => (0usize..60, any_f64(), 0u8..4).prop_map(|(corrupt, v, field)| Op::Plan { corrupt, v, field }),
         1 => (any::<bool>(), any::<bool>(), any_f64()).prop_map(|(a, b, c)| Op::Health(a, b, c)),
-        1 => (0u8..6).prop_map(Op::Ack),
-        1 => (0u8..6).prop_map(Op::Silence),
+        1 => (0u8..7).prop_map(Op::Ack),
+        1 => (0u8..7).prop_map(Op::Silence),
         2 => (0.0f64..120.0).prop_map(Op::Tick),
+        2 => (0u8..5, 0u8..5, any::<u8>(), any::<bool>(), any_f64(), any_f64())
+            .prop_map(|(i, p, k, a, v, l)| Op::Condition(i, p, k, a, v, l)),
     ]
 }
 
-const IDS: [&str; 6] = ["deviation", "xte", "wheel_over/WP1", "position_lost", "course_difference", "stale_plan"];
+const IDS: [&str; 7] =
+    ["deviation", "xte", "wheel_over/WP1", "position_lost", "course_difference", "stale_plan", "link_lost"];
+const COND_IDS: [&str; 5] = ["link_lost", "", "deviation", "ais_cpa/1", "wheel_over/WP1"];
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
@@ -78,9 +98,20 @@ proptest! {
                     h.streams[0].age_s = age;
                     Input::SensorHealth(h)
                 }
-                Op::Ack(i) => Input::Ack { alert_id: IDS[i as usize % 6].into(), by: "p".into() },
-                Op::Silence(i) => Input::Silence { alert_id: IDS[i as usize % 6].into() },
+                Op::Ack(i) => Input::Ack { alert_id: IDS[i as usize % IDS.len()].into(), by: "p".into() },
+                Op::Silence(i) => Input::Silence { alert_id: IDS[i as usize % IDS.len()].into() },
                 Op::Tick(dt) => { now_s += dt; Input::Tick }
+                Op::Condition(i, priority, kind, active, value, limit) => Input::Condition(Box::new(AlertCondition {
+                    source: "monitor".into(),
+                    id: COND_IDS[i as usize % COND_IDS.len()].into(),
+                    kind,
+                    priority,
+                    active,
+                    text: "condition".into(),
+                    value,
+                    limit,
+                    ..AlertCondition::default()
+                })),
             };
             for o in eng.step(input, time(now_s)) {
                 prop_assert!(o.is_finite(), "{o:?}");

@@ -1,11 +1,17 @@
 //! `deviation-alarm`: the shell around `deviation_alarm_engine::Engine`.
-//! Subscribes the plan, the CG, sensor health and the operators'
-//! acknowledgements; publishes the full alert list on `alarms/state`
-//! (reliable, transient local) whenever it changes, every CG checked against
-//! the plan on `alarms/deviation`, and a summary on /diagnostics.
+//! Subscribes the plan, the CG, sensor health, control/status, the
+//! conditions of other monitors (alarms/conditions: vessel-link's link loss,
+//! later the safety monitors) and the acknowledgements of the post in
+//! command (alarms/ack, passed on by vessel-link: shore posts do not reach
+//! the alarm directly, so only the holder of command acknowledges).
+//! Publishes the full alert list on `alarms/state` (reliable, transient
+//! local) when it changes and again unchanged every `republish_period_s`,
+//! with the stamp of its last change (which vessel-link's heartbeat declares
+//! for posts that rejoin), every CG checked against the plan on
+//! `alarms/deviation`, and a summary on /diagnostics.
 
 use clap::Parser;
-use deviation_alarm_engine::{Alert, AlertKind, AlertState, Deviation, Engine, Input, Output, Params, Priority};
+use deviation_alarm_engine::{Alert, AlertState, AlertSummary, Deviation, Engine, Input, Output, Params, Priority};
 use futures::{FutureExt, StreamExt};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use serde_yaml::Mapping;
@@ -80,32 +86,6 @@ impl usv_node::NodeParams for NodeParams {
     }
 }
 
-fn kind_code(k: AlertKind) -> u8 {
-    match k {
-        AlertKind::Deviation => m::Alert::KIND_DEVIATION,
-        AlertKind::CrossTrack => m::Alert::KIND_CROSS_TRACK,
-        AlertKind::CourseDifference => m::Alert::KIND_COURSE_DIFFERENCE,
-        AlertKind::TimeLag => m::Alert::KIND_TIME_LAG,
-        AlertKind::EarlyCourseChange => m::Alert::KIND_EARLY_COURSE_CHANGE,
-        AlertKind::WheelOver => m::Alert::KIND_WHEEL_OVER,
-        AlertKind::EndOfTrack => m::Alert::KIND_END_OF_TRACK,
-        AlertKind::PositionLost => m::Alert::KIND_POSITION_LOST,
-        AlertKind::HeadingLost => m::Alert::KIND_HEADING_LOST,
-        AlertKind::LogLost => m::Alert::KIND_LOG_LOST,
-        AlertKind::StalePlan => m::Alert::KIND_STALE_PLAN,
-        AlertKind::TrackControl => m::Alert::KIND_TRACK_CONTROL,
-        AlertKind::DeadReckoning => m::Alert::KIND_DEAD_RECKONING,
-    }
-}
-
-fn priority_code(p: Priority) -> u8 {
-    match p {
-        Priority::Caution => m::Alert::PRIORITY_CAUTION,
-        Priority::Warning => m::Alert::PRIORITY_WARNING,
-        Priority::Alarm => m::Alert::PRIORITY_ALARM,
-    }
-}
-
 fn state_code(s: AlertState) -> u8 {
     match s {
         AlertState::ActiveUnacknowledged => m::Alert::STATE_ACTIVE_UNACKNOWLEDGED,
@@ -119,9 +99,9 @@ fn state_code(s: AlertState) -> u8 {
 fn alert_msg(a: &Alert) -> m::Alert {
     m::Alert {
         id: a.id.clone(),
-        kind: kind_code(a.kind),
-        priority: priority_code(a.priority),
-        base_priority: priority_code(a.base_priority),
+        kind: a.kind.code(),
+        priority: a.priority.code(),
+        base_priority: a.base_priority.code(),
         state: state_code(a.state),
         escalated: a.escalated,
         text: a.text.clone(),
@@ -162,6 +142,39 @@ fn deviation_msg(d: &Deviation) -> m::TrackDeviation {
     }
 }
 
+/// Inputs the engine refused, for /diagnostics beside the log.
+#[derive(Default)]
+struct Refusals {
+    inputs: u64,
+    conditions: u64,
+    last: String,
+}
+
+fn summary_status(diagnostics: &DiagnosticsPublisher, s: &AlertSummary, refusals: &Refusals) -> DiagnosticStatus {
+    let level = match s.highest {
+        Some(Priority::Alarm) => DiagnosticStatus::ERROR,
+        Some(_) => DiagnosticStatus::WARN,
+        None => DiagnosticStatus::OK,
+    };
+    let values = vec![
+        KeyValue::new("plan", format!("{} rev {}", s.plan_id, s.plan_revision)),
+        KeyValue::new("active_alarms", s.active_alarms),
+        KeyValue::new("active_warnings", s.active_warnings),
+        KeyValue::new("active_cautions", s.active_cautions),
+        KeyValue::new("unacknowledged", s.unacknowledged),
+        KeyValue::new("external_alerts", s.external),
+        KeyValue::new("silent_sources", s.silent_sources),
+        KeyValue::new("rejected_inputs", refusals.inputs),
+        KeyValue::new("rejected_conditions", refusals.conditions),
+        KeyValue::new("last_rejected", refusals.last.clone()),
+    ];
+    let message = format!(
+        "{} alarms, {} warnings, {} cautions active; {} unacknowledged",
+        s.active_alarms, s.active_warnings, s.active_cautions, s.unacknowledged
+    );
+    diagnostics.status(level, "alerts", message, values)
+}
+
 fn main() {
     let args = Args::parse();
     usv_node::main_of(NODE_NAME, || run(&args.common));
@@ -172,8 +185,9 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
         topics::PLAN_TRAJECTORY.info(),
         topics::NAV_CG.info(),
         topics::SENSORS_HEALTH.info(),
-        topics::SHORE_ALARM_ACK.info(),
         topics::CONTROL_STATUS.info(),
+        topics::ALARMS_CONDITIONS.info(),
+        topics::ALARMS_ACK.info(),
     ];
     let publishes = [topics::ALARMS_STATE.info(), topics::ALARMS_DEVIATION.info(), topics::DIAGNOSTICS.info()];
     if usv_node::answer_info_flags::<NodeParams>(common, NODE_NAME, &subscribes, &publishes) {
@@ -187,8 +201,9 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
     let plans = node.subscription(&topics::PLAN_TRAJECTORY)?;
     let cgs = node.subscription(&topics::NAV_CG)?;
     let health = node.subscription(&topics::SENSORS_HEALTH)?;
-    let acks = node.subscription(&topics::SHORE_ALARM_ACK)?;
     let controls = node.subscription(&topics::CONTROL_STATUS)?;
+    let conditions = node.subscription(&topics::ALARMS_CONDITIONS)?;
+    let acks = node.subscription(&topics::ALARMS_ACK)?;
     let alerts_pub = node.publisher(&topics::ALARMS_STATE)?;
     let deviation_pub = node.publisher(&topics::ALARMS_DEVIATION)?;
     let diagnostics = DiagnosticsPublisher::new(&mut node)?;
@@ -200,29 +215,27 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
     let diag_period = Duration::from_secs_f64(params.diagnostics_period_s);
 
     smol::block_on(executor.run(async move {
-        let (mut plan_id, mut plan_revision) = (String::new(), 0u32);
-        let mut last_summary: Option<DiagnosticStatus> = None;
+        let mut last_summary: Option<AlertSummary> = None;
+        let mut refusals = Refusals::default();
         {
             let mut plans = plans.stream().fuse();
             let mut cgs = cgs.stream().fuse();
             let mut health = health.stream().fuse();
-            let mut acks = acks.stream().fuse();
             let mut controls = controls.stream().fuse();
+            let mut conditions = conditions.stream().fuse();
+            let mut acks = acks.stream().fuse();
             let mut tick = StreamExt::fuse(clock.interval(tick_period));
             let mut diag = StreamExt::fuse(clock.interval(diag_period));
             let mut stop = Box::pin(usv_node::shutdown::signal().fuse());
             loop {
                 let input = futures::select! {
-                    p = plans.next() => p.map(|p| {
-                        plan_id.clone_from(&p.plan_id);
-                        plan_revision = p.revision;
-                        Input::Plan(Box::new(p))
-                    }),
+                    p = plans.next() => p.map(|p| Input::Plan(Box::new(p))),
                     c = cgs.next() => c.map(|c| Input::Cg(Box::new(c))),
                     h = health.next() => h.map(Input::SensorHealth),
                     c = controls.next() => c.map(|c| Input::ControlStatus(Box::new(c))),
+                    c = conditions.next() => c.map(|c| Input::Condition(Box::new(c))),
                     a = acks.next() => a.map(|a: AlarmAck| {
-                        tracing::info!(alert = %a.alert_id, by = %a.by, action = a.action, "operator action");
+                        tracing::info!(alert = %a.alert_id, by = %a.by, seq = a.seq, action = a.action, "operator action");
                         if a.action == AlarmAck::ACTION_SILENCE {
                             Input::Silence { alert_id: a.alert_id }
                         } else {
@@ -231,9 +244,10 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
                     }),
                     _ = tick.next() => Some(Input::Tick),
                     _ = diag.next() => {
-                        let status = last_summary.clone().unwrap_or_else(|| {
-                            diagnostics.status(DiagnosticStatus::WARN, "alerts", "no summary yet", vec![])
-                        });
+                        let status = match &last_summary {
+                            Some(s) => summary_status(&diagnostics, s, &refusals),
+                            None => diagnostics.status(DiagnosticStatus::WARN, "alerts", "no summary yet", vec![]),
+                        };
                         diagnostics.publish(clock.now(), vec![status]);
                         None
                     }
@@ -247,38 +261,35 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
                 let now = clock.now();
                 for out in engine.step(input, now) {
                     match out {
+                        // The engine's stamp is the time of the list's last change, also on
+                        // a re-send: posts compare it with VesselHeartbeat.alerts_stamp.
                         Output::Alerts(list) => alerts_pub.publish(m::AlertList {
                             header: Header::new(list.stamp, ""),
-                            plan_id: plan_id.clone(),
-                            plan_revision,
+                            plan_id: list.plan_id,
+                            plan_revision: list.plan_revision,
                             alerts: list.alerts.iter().map(alert_msg).collect(),
                         }),
-                        Output::Summary(s) => {
-                            let level = match (s.highest, s.unacknowledged) {
-                                (Some(Priority::Alarm), _) => DiagnosticStatus::ERROR,
-                                (Some(_), _) => DiagnosticStatus::WARN,
-                                (None, _) => DiagnosticStatus::OK,
-                            };
-                            let values = vec![
-                                KeyValue::new("plan", format!("{} rev {}", s.plan_id, s.plan_revision)),
-                                KeyValue::new("active_alarms", s.active_alarms),
-                                KeyValue::new("active_warnings", s.active_warnings),
-                                KeyValue::new("active_cautions", s.active_cautions),
-                                KeyValue::new("unacknowledged", s.unacknowledged),
-                            ];
-                            let message = format!(
-                                "{} alarms, {} warnings, {} cautions active; {} unacknowledged",
-                                s.active_alarms, s.active_warnings, s.active_cautions, s.unacknowledged
-                            );
-                            last_summary = Some(diagnostics.status(level, "alerts", message, values));
-                        }
+                        Output::Summary(s) => last_summary = Some(s),
                         Output::Deviation(d) => deviation_pub.publish(deviation_msg(&d)),
-                        Output::Rejected { what, reason } => tracing::warn!(%what, %reason, "input refused"),
+                        Output::Rejected { what, reason } => {
+                            tracing::warn!(%what, %reason, "input refused");
+                            refusals.inputs += 1;
+                            if what.starts_with("condition ") {
+                                refusals.conditions += 1;
+                            }
+                            refusals.last = format!("{what}: {reason}");
+                        }
+                        Output::SourceSilent { alert_id, source, silent_s } => {
+                            tracing::warn!(alert = %alert_id, %source, silent_s, "condition source silent; alert kept active")
+                        }
+                        Output::SourceBack { alert_id, source, silent_s } => {
+                            tracing::info!(alert = %alert_id, %source, silent_s, "condition source heard again")
+                        }
                     }
                 }
             }
         }
-        drop((plans, cgs, health, acks, controls, alerts_pub, deviation_pub, diagnostics));
+        drop((plans, cgs, health, controls, conditions, acks, alerts_pub, deviation_pub, diagnostics));
         drop(clock_task);
         usv_node::dds::leave(node, spin_task).await;
     }));
@@ -288,6 +299,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use deviation_alarm_engine::AlertKind;
     use std::path::Path;
     use usv_node::NodeParams as _;
 
@@ -310,6 +322,11 @@ mod tests {
         ];
         let codes: Vec<u8> = states.iter().map(|s| state_code(*s)).collect();
         assert_eq!(codes, vec![0, 1, 2, 3, 4]);
-        assert_eq!(priority_code(Priority::Alarm), m::Alert::PRIORITY_ALARM);
+        assert_eq!(Priority::Alarm.code(), m::Alert::PRIORITY_ALARM);
+        // Every wire kind, known to this build or not, goes back out as it came in.
+        for code in 0..=u8::MAX {
+            assert_eq!(AlertKind::from_code(code).code(), code);
+        }
+        assert_eq!(AlertKind::from_code(m::Alert::KIND_LINK_LOST), AlertKind::LinkLost);
     }
 }

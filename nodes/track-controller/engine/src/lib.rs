@@ -103,7 +103,8 @@ pub enum Input {
     Drift(Box<CurrentEstimate>),
     /// Rudder angle feedback (sensors/rudder): where the rudder order starts.
     Rudder(Rudder),
-    /// A steering command from shore (shore/command).
+    /// A steering command (control/command): a shore post's, checked and
+    /// passed on by vessel-link, or vessel-link's own minimal risk command.
     Command(ControlCommand),
     /// One control period: compute and publish the orders.
     Tick,

@@ -103,7 +103,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
         topics::SENSORS_WATER_SPEED.info(),
         topics::SENSORS_RUDDER.info(),
         topics::NAV_DRIFT.info(),
-        topics::SHORE_COMMAND.info(),
+        topics::CONTROL_COMMAND.info(),
     ];
     let publishes = [
         topics::CONTROL_HEADING_ORDER.info(),
@@ -125,7 +125,7 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
     let logs = node.subscription(&topics::SENSORS_WATER_SPEED)?;
     let rudders = node.subscription(&topics::SENSORS_RUDDER)?;
     let drifts = node.subscription(&topics::NAV_DRIFT)?;
-    let commands = node.subscription(&topics::SHORE_COMMAND)?;
+    let commands = node.subscription(&topics::CONTROL_COMMAND)?;
     let heading_pub = node.publisher(&topics::CONTROL_HEADING_ORDER)?;
     let rudder_pub = node.publisher(&topics::CONTROL_RUDDER_ORDER)?;
     let status_pub = node.publisher(&topics::CONTROL_STATUS)?;

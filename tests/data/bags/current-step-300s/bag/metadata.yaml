@@ -4,10 +4,10 @@ rosbag2_bagfile_information:
   relative_file_paths:
   - bag_0.mcap
   duration:
-    nanoseconds: 299807730176
+    nanoseconds: 299802265088
   starting_time:
-    nanoseconds_since_epoch: 1780293600200120832
-  message_count: 16801
+    nanoseconds_since_epoch: 1780293600200060928
+  message_count: 16859
   topics_with_message_count:
   - topic_metadata:
       name: /usv/sensors/gnss/fix
@@ -164,7 +164,7 @@ rosbag2_bagfile_information:
       type_description_hash: ''
     message_count: 299
   - topic_metadata:
-      name: /usv/shore/command
+      name: /usv/control/command
       type: usv_msgs/msg/ControlCommand
       serialization_format: cdr
       offered_qos_profiles:
@@ -272,7 +272,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 281
+    message_count: 280
   - topic_metadata:
       name: /usv/control/rudder_order
       type: usv_msgs/msg/RudderOrder
@@ -338,7 +338,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 0
+    message_count: 59
   - topic_metadata:
       name: /usv/alarms/deviation
       type: usv_msgs/msg/TrackDeviation
@@ -366,9 +366,9 @@ rosbag2_bagfile_information:
   files:
   - path: bag_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1780293600200120832
+      nanoseconds_since_epoch: 1780293600200060928
     duration:
-      nanoseconds: 299807730176
-    message_count: 16801
+      nanoseconds: 299802265088
+    message_count: 16859
   custom_data: {}
   ros_distro: jazzy

@@ -4,10 +4,10 @@ rosbag2_bagfile_information:
   relative_file_paths:
   - bag_0.mcap
   duration:
-    nanoseconds: 359802490624
+    nanoseconds: 359803082752
   starting_time:
-    nanoseconds_since_epoch: 1780293600200140032
-  message_count: 18666
+    nanoseconds_since_epoch: 1780293600200093184
+  message_count: 18740
   topics_with_message_count:
   - topic_metadata:
       name: /usv/sensors/gnss/fix
@@ -164,7 +164,7 @@ rosbag2_bagfile_information:
       type_description_hash: ''
     message_count: 359
   - topic_metadata:
-      name: /usv/shore/command
+      name: /usv/control/command
       type: usv_msgs/msg/ControlCommand
       serialization_format: cdr
       offered_qos_profiles:
@@ -272,7 +272,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 335
+    message_count: 340
   - topic_metadata:
       name: /usv/control/rudder_order
       type: usv_msgs/msg/RudderOrder
@@ -338,7 +338,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: ''
-    message_count: 5
+    message_count: 74
   - topic_metadata:
       name: /usv/alarms/deviation
       type: usv_msgs/msg/TrackDeviation
@@ -366,9 +366,9 @@ rosbag2_bagfile_information:
   files:
   - path: bag_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1780293600200140032
+      nanoseconds_since_epoch: 1780293600200093184
     duration:
-      nanoseconds: 359802490624
-    message_count: 18666
+      nanoseconds: 359803082752
+    message_count: 18740
   custom_data: {}
   ros_distro: jazzy
