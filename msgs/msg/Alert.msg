@@ -20,6 +20,8 @@ uint8 KIND_STALE_PLAN = 10         # no plan in force, or past its end
 uint8 KIND_TRACK_CONTROL = 11      # the track controller left the commanded mode by itself (fallback)
 uint8 KIND_DEAD_RECKONING = 12     # the track controller steers on dead reckoning
 uint8 KIND_LINK_LOST = 13          # no heartbeat from the post in command (vessel-link): minimal risk condition
+uint8 KIND_DANGEROUS_TARGET = 14   # an AIS target's CPA below D_min within T_min (traffic monitor)
+uint8 KIND_LOST_TARGET = 15        # an AIS target stopped reporting (traffic monitor; IEC 62388 lost target)
 uint8 kind
 
 # Present priority (an escalated warning shows ALARM) and the priority the

@@ -24,6 +24,7 @@ bool active
 # For people, in human units.
 string text
 
-# Measured value and its limit, SI (seconds for LINK_LOST); 0 where the kind has none.
+# Measured value and its limit, SI (seconds for LINK_LOST and LOST_TARGET,
+# metres for DANGEROUS_TARGET: the CPA and D_min); 0 where the kind has none.
 float64 value
 float64 limit

@@ -408,6 +408,8 @@ impl Alert {
     pub const KIND_TRACK_CONTROL: u8 = 11;
     pub const KIND_DEAD_RECKONING: u8 = 12;
     pub const KIND_LINK_LOST: u8 = 13;
+    pub const KIND_DANGEROUS_TARGET: u8 = 14;
+    pub const KIND_LOST_TARGET: u8 = 15;
     pub const PRIORITY_CAUTION: u8 = 0;
     pub const PRIORITY_WARNING: u8 = 1;
     pub const PRIORITY_ALARM: u8 = 2;
