@@ -237,7 +237,8 @@ fn run(args: &Args) -> Result<i32, usv_node::StartError> {
     } else {
         (None, None)
     };
-    let plain_period = if tui.is_none() && !scripted && plain_period == 0.0 { 10.0 } else { plain_period };
+    // The screen is the UI's: no plain lines over it.
+    let plain_period = if tui.is_some() { 0.0 } else { plain_period };
 
     let heartbeat_period = Duration::from_secs_f64(args.heartbeat_period);
     let stay = args.stay || !scripted;
