@@ -114,7 +114,12 @@ fn the_simulated_ship_answers_the_rudder_through_bridge_and_reducer_and_its_gnss
     );
     assert!(epochs_s > 4.0 && (by_epochs_kn - SPEED_KN).abs() < 0.4, "{by_epochs_kn:.2} kn, scenario {SPEED_KN} kn");
     assert!((by_stamps_kn - SPEED_KN).abs() < 1.5, "paced at {by_stamps_kn:.2} kn of receive time");
-    for c in &first {
+    // The reducer publishes from the first GGA; the first RMC/VTG of the
+    // simulator's epoch may come a datagram later, so the very first fixes
+    // may carry no velocity yet (seen on CI: seq 0). After that, every one does.
+    let no_velocity_yet = first.iter().take_while(|c| !c.velocity_valid).count();
+    assert!(no_velocity_yet <= 2, "{no_velocity_yet} fixes without velocity at the start: {:?}", first[0]);
+    for c in &first[no_velocity_yet..] {
         assert!(c.velocity_valid && (c.speed_over_ground_mps / KN - SPEED_KN).abs() < 0.5, "SOG {c:?}");
         assert!(ssa(c.course_over_ground_rad).abs() < 2.0 * D, "COG {}°", c.course_over_ground_rad / D);
     }

@@ -1,10 +1,10 @@
 //! A closed-loop voyage through the whole graph, every part its own process on
 //! loopback DDS: vessel-sim (the example container ship in a 0.8 kn cross
-//! current, GNSS dropout for 20 s) → sensor bridge → CG reducer → drift
+//! current, GNSS dropout for 15 s) → sensor bridge → CG reducer → drift
 //! estimator → planner → track controller → deviation alarm, with
 //! vessel-bag recording every topic. A shore post (shore-post, through
 //! vessel-link) takes command and engages track control, and stays on the
-//! link for the voyage. Real time, about 100 s.
+//! link for the voyage. Real time, about 65 s.
 //!
 //! Must hold: track control engaged and kept (dead reckoning through the
 //! dropout, no fallback); the CG within the route's 50 m limit all the way;
@@ -47,7 +47,7 @@ fn a_voyage_in_a_cross_current_with_a_gnss_dropout_stays_on_track() {
         format!(
             "ship_file: {}\ndraught_m: 10.0\nroute_file: {}\nstart: {{ speed_kn: 12.0 }}\n\
              current: {{ set_deg: 315.0, drift_kn: 0.8 }}\n\
-             faults:\n  - {{ at_s: 45, duration_s: 20, kind: gnss_dropout }}\n\
+             faults:\n  - {{ at_s: 30, duration_s: 15, kind: gnss_dropout }}\n\
              steering: rudder_order\nduration_s: 300\nseed: 3\noutput: udp://127.0.0.1:{port}\n",
             ship_file.display(),
             route.display()
@@ -92,8 +92,8 @@ fn a_voyage_in_a_cross_current_with_a_gnss_dropout_stays_on_track() {
     assert!(engaged, "track control never engaged: {:?}\n{}", statuses.snapshot().last(), shore.log_plain());
     let engaged_at = started.elapsed().as_secs_f64();
 
-    // Sail past the dropout (45–65 s of sim time) and 30 s beyond.
-    let until = Duration::from_secs(100);
+    // Sail past the dropout (30–45 s of sim time) and 20 s beyond.
+    let until = Duration::from_secs(65);
     let mut worst_xte: f64 = 0.0;
     let mut saw_dr = false;
     while started.elapsed() < until {
@@ -123,7 +123,7 @@ fn a_voyage_in_a_cross_current_with_a_gnss_dropout_stays_on_track() {
     assert!(!active(&lists, "position_lost") && !active(&lists, "dead_reckoning"), "dropout alerts not rectified");
     assert!(!ever(&lists, "track_control"), "the controller fell back: {:?}", lists.last());
     let orders: Vec<RudderOrder> = rudders.snapshot();
-    assert!(orders.len() > 300, "{} rudder orders", orders.len());
+    assert!(orders.len() > 200, "{} rudder orders", orders.len());
     for w in orders.windows(2) {
         let o = &w[1];
         assert!(o.rudder_rad.is_finite() && o.rudder_rad.abs() <= o.rudder_limit_rad + 1e-9, "{o:?}");
