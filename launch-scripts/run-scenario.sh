@@ -11,7 +11,7 @@
 #
 #   run-scenario.sh SCENARIO OUTDIR [--params-dir DIR] [--rate X]
 #                   [--duration S] [--bin-dir DIR] [--domain ID] [--no-engage]
-#                   [--topics "T1 T2 ..."] [--watch]
+#                   [--topics "T1 T2 ..."] [--watch] [--shore-exec SCRIPT]
 #
 # OUTDIR gets: bag/ (rosbag2, MCAP), summary.json (vessel-bag summary: XTE
 # RMS/max, seed 001 deviation, alerts with raised/cleared times, modes, …),
@@ -26,6 +26,8 @@
 # --watch: print the watch (usv-echo: position, mode, XTE, rudder, alerts)
 #   once a second of real time while the ship sails, and its summary at the end.
 # --topics: record only these topics (names as in the topic table), not all.
+# --shore-exec: shore-post commands for the operator after engaging (e.g.
+#   "wait-alert cpa/272000001 active; proposal 272000001 starboard").
 # --domain: ROS_DOMAIN_ID (default $ROS_DOMAIN_ID or 42); the NMEA port is
 #   derived from it, so scenarios on different domains can run side by side.
 #
@@ -37,7 +39,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/.." && pwd)
 . "$here/netns.sh"
 
-usage() { sed -n '2,31p' "$0"; }
+usage() { sed -n '2,33p' "$0"; }
 [ $# -ge 2 ] || { usage >&2; exit 2; }
 scenario=$(realpath "$1"); outdir=$2; shift 2
 params_dir="$here/params/default"
@@ -48,6 +50,7 @@ domain=${ROS_DOMAIN_ID:-42}
 engage=yes
 topics=""
 watch=""
+shore_exec=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --params-dir) params_dir=$(realpath "$2"); shift 2 ;;
@@ -58,6 +61,7 @@ while [ $# -gt 0 ]; do
     --no-engage) engage=""; shift ;;
     --topics) topics=$2; shift 2 ;;
     --watch) watch=yes; shift ;;
+    --shore-exec) shore_exec=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "run-scenario: unknown argument $1" >&2; exit 2 ;;
   esac
@@ -77,7 +81,7 @@ outdir=$(realpath "$outdir")
 # which discovery and user traffic take the first few dozen).
 port=$(( 7600 + domain * 250 ))
 export ROS_DISTRO=jazzy USV_DDS_INTERFACES=127.0.0.1 ROS_DOMAIN_ID=$domain
-export here repo outdir params_dir rate duration bin_dir scenario engage port domain topics watch
+export here repo outdir params_dir rate duration bin_dir scenario engage port domain topics watch shore_exec
 
 voyage() {
   local log="$outdir/logs"
@@ -104,7 +108,7 @@ voyage() {
     # Track control is refused until the plan is out and the position fresh
     # (MSC.74(69) approach checks): retried for 30 s.
     USV_USE_SIM_TIME=1 RUST_LOG=info,rustdds=off "$bin_dir/shore-post" --post-id "scenario shore post" \
-      --exec "take; retry 30 mode track" --stay --plain 0 >"$log/shore_post.out" 2>"$log/shore_post.log" &
+      --exec "take; retry 30 mode track${shore_exec:+; $shore_exec}" --stay --plain 0 >"$log/shore_post.out" 2>"$log/shore_post.log" &
     shore=$!
     local engaged=""
     for _ in $(seq 1 600); do

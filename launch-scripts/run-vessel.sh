@@ -21,7 +21,7 @@ namespace=/usv
 domain=${ROS_DOMAIN_ID:-0}
 log_dir="$repo/logs/vessel"
 bin_dir="$repo/target/release"
-nodes="sensor_bridge cg_reducer planner drift_estimator deviation_alarm track_controller vessel_link"
+nodes="sensor_bridge cg_reducer planner drift_estimator deviation_alarm track_controller vessel_link traffic_monitor safety_monitor"
 dds_interfaces=${USV_DDS_INTERFACES:-}
 bridge_extra=()
 

@@ -36,6 +36,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SensorStream.msg"
   "msg/ShoreHeartbeat.msg"
   "msg/TrackDeviation.msg"
+  "msg/TrafficPicture.msg"
+  "msg/TrafficTarget.msg"
   "msg/Trajectory.msg"
   "msg/TrajectoryPoint.msg"
   "msg/TrajectorySegment.msg"

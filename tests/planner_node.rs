@@ -3,12 +3,14 @@
 //! it); the published plan is the same as the offline `planner plan` JSON
 //! export; a route from shore that cannot be planned is refused with the
 //! waypoint named on /diagnostics and the plan in force stays; a good route
-//! from shore gives the next revision.
+//! from shore gives the next revision. With an area file, a plan that fails
+//! the plan check is not published and raises the `plan_check` alert
+//! condition, which the next plan that passes clears.
 
 use std::process::Command;
 use std::time::Duration;
 use usv_msgs::topics;
-use usv_msgs::usv::{Route, RouteWaypoint, Trajectory, TrajectoryPoint};
+use usv_msgs::usv::{Alert, AlertCondition, Route, RouteWaypoint, Trajectory, TrajectoryPoint};
 use usv_nav_tests::*;
 
 fn ship() -> std::path::PathBuf {
@@ -141,4 +143,111 @@ fn planner_node_publishes_the_offline_plan_and_revises_it_from_shore() {
     let second = got.iter().find(|t| t.revision == 2).expect("no revision 2 after a good route");
     assert_eq!(second.route_name, "gulf-short");
     assert_eq!(second.turns.len(), 1);
+}
+
+/// The patrol vessel's Chornomorsk approach (seed 001 Table 3) in the
+/// constructed channel narrowed to 10 m on the port side of the leg
+/// WP 1 → WP 2: the route file is planned at start and refused by the plan
+/// check, nothing is published, the condition names the first violation and
+/// the count. A route from shore that keeps to the wide part of the channel
+/// passes, becomes revision 1 and clears the condition.
+#[test]
+fn planner_node_refuses_a_plan_that_fails_the_plan_check() {
+    let dir = test_dir("planner_node_plan_check");
+    let domain = unique_domain();
+    let engine = repo_root().join("nodes/planner/engine");
+    let params = dir.join("planner.yaml");
+    std::fs::write(
+        &params,
+        format!(
+            "planner:\n  ros__parameters:\n    ship_file: {}\n    route_file: {}\n    draught_m: 2.8\n    fairway_file: {}\n    d_min_m: 10.0\n",
+            engine.join("ships/example_patrol_vessel_42m.yaml").display(),
+            engine.join("tests/data/chornomorsk_table3.csv").display(),
+            engine.join("tests/data/chornomorsk_fairway_narrow.geojson").display(),
+        ),
+    )
+    .expect("params");
+    let conditions = Listener::start(topics::ALARMS_CONDITIONS, domain, "/usv");
+    let diagnostics = Listener::start(topics::DIAGNOSTICS, domain, "/usv");
+    let plans = Listener::start(topics::PLAN_TRAJECTORY, domain, "/usv");
+    let _planner = NodeProcess::start("planner", &["--params-file", params.to_str().unwrap_or_default()], domain, &dir);
+
+    // Sent at once and again every 5 s while it holds.
+    let got = conditions
+        .wait_for(Duration::from_secs(30), |c: &[AlertCondition]| c.iter().any(|c| c.id == "plan_check" && c.active));
+    let raised = got.iter().find(|c| c.id == "plan_check" && c.active).expect("no plan_check condition raised");
+    assert_eq!(
+        (raised.source.as_str(), raised.kind, raised.priority),
+        ("planner", Alert::KIND_PLAN_REFUSED, Alert::PRIORITY_WARNING)
+    );
+    assert!(
+        raised.text.starts_with(
+            "route chornomorsk_table3 refused by the plan check, plan in force kept: 3 violations; first: arc at WP 1"
+        ),
+        "{}",
+        raised.text
+    );
+    // The first violation: the ship's side passes about 5.8 m from the edge, d_min 10 m.
+    assert!(raised.value > 5.0 && raised.value < 6.5 && raised.limit == 10.0, "{} / {}", raised.value, raised.limit);
+    let refused = diagnostics.wait_for(Duration::from_secs(20), |d| {
+        diag_statuses(d, "planner: plan").iter().any(|s| s.message.contains("refused by the plan check"))
+    });
+    let status = diag_statuses(&refused, "planner: plan")
+        .into_iter()
+        .rev()
+        .find(|s| s.message.contains("refused by the plan check"))
+        .expect("the refusal is not on /diagnostics");
+    assert_eq!(status.level, usv_msgs::diagnostic_msgs::DiagnosticStatus::ERROR);
+    assert_eq!(diag_value(&status, "revision"), Some("0"));
+    assert_eq!(diag_value(&status, "refused_by_plan_check"), Some("1"));
+    assert!(plans.snapshot().is_empty(), "a plan that failed the check was published");
+
+    // From the approach to 0.6 of the first leg, at 5 kn: 100 m of channel
+    // either side all the way.
+    let shore = TestPublisher::start(topics::PLAN_ROUTE, domain, "/usv");
+    shore.publish(Route {
+        route_name: "first-leg".into(),
+        source: "test shore post".into(),
+        waypoints: vec![wp("0", 46.0, 18.93, 30.0, 41.58, 0.0), wp("P", 46.0, 19.152, 30.0, 40.602, 5.0)],
+        ..Route::default()
+    });
+    let got = plans.wait_for(Duration::from_secs(20), |p: &[Trajectory]| !p.is_empty());
+    let plan = got.last().expect("the route that passes the check was not published");
+    assert_eq!((plan.route_name.as_str(), plan.revision), ("first-leg", 1));
+    let got = conditions
+        .wait_for(Duration::from_secs(20), |c: &[AlertCondition]| c.iter().any(|c| c.id == "plan_check" && !c.active));
+    let cleared = got.iter().find(|c| c.id == "plan_check" && !c.active).expect("the condition was not cleared");
+    assert!(cleared.text.contains("first-leg passed the plan check"), "{}", cleared.text);
+}
+
+/// A broken area file stops the node at start with the feature and the
+/// reason, before it joins DDS (as a broken ship file does).
+#[test]
+fn planner_node_does_not_start_with_a_broken_area_file() {
+    let dir = test_dir("planner_node_broken_areas");
+    let areas = dir.join("broken.geojson");
+    std::fs::write(
+        &areas,
+        r#"{"type": "FeatureCollection", "features": [
+  {"type": "Feature", "properties": {"usv:area": "no_go", "name": "Pier 2"},
+   "geometry": {"type": "Polygon", "coordinates": [[[30.66, 46.32], [30.67, 46.32], [30.67, 46.33], [30.66, 46.331]]]}}]}"#,
+    )
+    .expect("areas");
+    let params = dir.join("planner.yaml");
+    std::fs::write(
+        &params,
+        format!(
+            "planner:\n  ros__parameters:\n    ship_file: {}\n    fairway_file: broken.geojson\n",
+            ship().display()
+        ),
+    )
+    .expect("params");
+    let (status, _out, err) =
+        run_to_exit("planner", &["--params-file", params.to_str().unwrap_or_default()], &[], Duration::from_secs(30));
+    let status = status.expect("the planner did not stop");
+    assert!(!status.success(), "started with a broken area file");
+    assert!(
+        err.contains("broken.geojson") && err.contains("feature #0 (\"Pier 2\")") && err.contains("not closed"),
+        "{err}"
+    );
 }

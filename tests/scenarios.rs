@@ -17,16 +17,19 @@
 use serde_json::Value;
 use std::path::PathBuf;
 use std::process::Command;
-use usv_msgs::usv::CurrentEstimate;
+use usv_msgs::usv::{AisTarget, CgState, CurrentEstimate, TrafficPicture};
 use usv_nav_tests as support;
+use usv_navmath::geodetic::ned_between;
+use usv_navmath::{Ellipsoid, GeoPoint};
 use vessel_bag::BagReader;
 use vessel_bag::voyage::{self, Voyage};
 
 /// Simulated seconds per real second.
 const RATE: f64 = 10.0;
 
-/// Alerts a voyage in good order never raises.
-const TROUBLE: [&str; 8] = [
+/// Alerts a voyage in good order never raises (the safety monitor's: over
+/// a flat 60 m sea bed, in open water, on good GNSS).
+const TROUBLE: [&str; 12] = [
     "cross_track",
     "course_difference",
     "position_lost",
@@ -35,6 +38,10 @@ const TROUBLE: [&str; 8] = [
     "track_control",
     "dead_reckoning",
     "stale_plan",
+    "shallow_water",
+    "depth_trend",
+    "position_integrity",
+    "position_disagreement",
 ];
 
 fn release_bin_dir() -> PathBuf {
@@ -67,6 +74,11 @@ struct Run {
 /// `tests/scenarios/params/<params>/`; `outage_s`: simulated seconds in which
 /// the scenario's faults leave the ship without a CG fix.
 fn sail(name: &str, params: &str, outage_s: f64) -> Run {
+    sail_with(name, params, outage_s, &[])
+}
+
+/// [`sail`] with more arguments for run-scenario.sh (e.g. `--shore-exec`).
+fn sail_with(name: &str, params: &str, outage_s: f64, extra: &[&str]) -> Run {
     support::require_isolated_dds();
     let bins = release_bin_dir();
     let root = support::repo_root();
@@ -82,6 +94,7 @@ fn sail(name: &str, params: &str, outage_s: f64) -> Run {
         .args(["--rate", &RATE.to_string(), "--domain", &domain.to_string()])
         .arg("--bin-dir")
         .arg(&bins)
+        .args(extra)
         .stdout(std::fs::File::create(dir.join("run-scenario.out")).expect("log"))
         .stderr(std::fs::File::create(dir.join("run-scenario.err")).expect("log"))
         .status()
@@ -155,6 +168,15 @@ impl Run {
         let a = self.alerts_of(kind);
         let a = a.first().unwrap_or_else(|| panic!("{}: no {kind} alert; alerts: {}", self.name, self.line()));
         (a["raised_s"].as_f64().unwrap_or(f64::NAN), a["rectified_s"].as_f64())
+    }
+
+    /// (raised, rectified) of every raising of the alert `id`, in order.
+    fn raisings(&self, id: &str) -> Vec<(f64, Option<f64>)> {
+        self.alerts()
+            .into_iter()
+            .filter(|a| a["id"] == id)
+            .map(|a| (a["raised_s"].as_f64().unwrap_or(f64::NAN), a["rectified_s"].as_f64()))
+            .collect()
     }
 
     /// Every message of `topic` (relative to /usv), decoded, with its bag receive time.
@@ -387,7 +409,21 @@ fn the_gyro_goes_silent() {
 fn chornomorsk_approach_of_seed_001_table_3() {
     let run = sail("chornomorsk", "chornomorsk", 0.0);
     run.engaged_at();
-    run.assert_no_alert(&["cross_track", "position_lost", "heading_lost", "log_lost", "track_control"]);
+    // The plan passed the plan check against the constructed channel, and
+    // the hull kept d_min from its edges and from the pier all the way.
+    run.assert_no_alert(&[
+        "cross_track",
+        "position_lost",
+        "heading_lost",
+        "log_lost",
+        "track_control",
+        "plan_refused",
+        "swept_path",
+        "shallow_water",
+        "depth_trend",
+        "position_integrity",
+        "position_disagreement",
+    ]);
     let segments = run.segments();
     let legs: Vec<f64> = segments.iter().filter(|s| s.0 == "leg").map(|s| s.1.abs()).collect();
     let arcs: Vec<f64> = segments.iter().filter(|s| s.0 == "arc").map(|s| s.1.abs()).collect();
@@ -407,4 +443,115 @@ fn chornomorsk_approach_of_seed_001_table_3() {
     for a in run.alerts_of("stale_plan") {
         assert!(a["raised_s"].as_f64().unwrap_or(0.0) > 850.0, "stale plan during the approach: {a}");
     }
+}
+
+/// The crossing target of `crossing-target.yaml`, and the traffic monitor's
+/// limits for the suite (params/sea-trial/traffic_monitor.yaml).
+const CROSSER: u32 = 273_110_001;
+const D_MIN_M: f64 = 926.0;
+const T_MIN_S: f64 = 360.0;
+
+#[test]
+fn a_crossing_target_is_alarmed_before_the_limit_and_the_proposal_opens_the_cpa() {
+    let script = format!("timeout 600; wait-alert cpa/{CROSSER} active; proposal {CROSSER} starboard");
+    let run = sail_with("crossing-target", "sea-trial", 0.0, &["--shore-exec", &script]);
+    run.engaged_at();
+    run.assert_no_alert(&["position_lost", "heading_lost", "log_lost", "track_control", "dead_reckoning"]);
+
+    // Raised when the TCPA fell below T_min (standing on: 480 s − 360 s =
+    // 120 s after the start), while the target was still well outside D_min.
+    let (raised, rectified) = run.first_alert("dangerous_target");
+    assert!((110.0..135.0).contains(&raised), "cpa alarm raised at {raised:.0} s");
+    let pictures: Vec<TrafficPicture> = run.messages("traffic/targets");
+    let target = |p: &TrafficPicture| p.targets.iter().find(|t| t.mmsi == CROSSER).cloned();
+    let first = pictures.iter().filter_map(target).find(|t| t.dangerous).expect("the crosser never dangerous");
+    println!(
+        "crossing: alarm at {raised:.0} s, range {:.0} m, CPA {:.0} m in {:.0} s; proposal {:+.1}° → {:05.1}° opening to {:.0} m",
+        first.range_m,
+        first.cpa_m,
+        first.tcpa_s,
+        first.starboard_alteration_rad.to_degrees(),
+        first.starboard_course_rad.to_degrees(),
+        first.starboard_cpa_m
+    );
+    assert!(first.range_m > 3.0 * D_MIN_M, "raised at {:.0} m only", first.range_m);
+    assert!(first.tcpa_s > 0.0 && first.tcpa_s <= T_MIN_S, "TCPA {:.0} s", first.tcpa_s);
+    // Standing on, the two would pass as the scenario placed them (150 m; the
+    // own ship's velocity at the start is the scenario's, not exactly hers at 2 min).
+    assert!((first.cpa_m - 150.0).abs() < 100.0, "CPA standing on {:.0} m", first.cpa_m);
+    assert!(first.starboard_valid && first.starboard_alteration_rad > 0.0, "{first:?}");
+    assert!(first.starboard_cpa_m >= D_MIN_M - 1.0, "{first:?}");
+
+    // The operator took the starboard proposal: heading hold on its course.
+    let modes = run.modes();
+    let heading = modes.iter().find(|m| m.1 == "heading").unwrap_or_else(|| panic!("never in heading hold: {modes:?}"));
+    assert!(heading.0 > raised && heading.0 < raised + 15.0, "heading hold at {:.0} s: {modes:?}", heading.0);
+
+    // What happened, from the recorded sensors alone: the own ship's nav/cg
+    // against the target's own AIS reports (interpolated to each fix).
+    let own: Vec<CgState> = run.messages("nav/cg");
+    let ais: Vec<AisTarget> = run
+        .messages::<AisTarget>("sensors/ais")
+        .into_iter()
+        .filter(|a| a.mmsi == CROSSER && a.position_valid)
+        .collect();
+    assert!(ais.len() > 40, "{} position reports of the crosser", ais.len());
+    let mut closest = (f64::INFINITY, 0.0);
+    for c in &own {
+        let t = c.header.stamp;
+        let Some(i) = ais.windows(2).position(|w| w[0].header.stamp <= t && t < w[1].header.stamp) else { continue };
+        let (a, b) = (&ais[i], &ais[i + 1]);
+        let f = t.seconds_since(a.header.stamp) / b.header.stamp.seconds_since(a.header.stamp);
+        let lat = a.latitude_rad + f * (b.latitude_rad - a.latitude_rad);
+        let lon = a.longitude_rad + f * (b.longitude_rad - a.longitude_rad);
+        let d = ned_between(
+            &Ellipsoid::WGS84,
+            &GeoPoint::new(c.latitude_rad, c.longitude_rad, 0.0),
+            &GeoPoint::new(lat, lon, 0.0),
+        );
+        let range = d.x.hypot(d.y);
+        if range < closest.0 {
+            closest = (range, t.seconds_since(own[0].header.stamp));
+        }
+    }
+    println!(
+        "crossing: closest approach {:.0} m, {:.0} s after the first fix (D_min {D_MIN_M} m)",
+        closest.0, closest.1
+    );
+    // The proposal's turn is the planner's model of the ship at 10° rudder;
+    // the heading controller turns her harder, so she opens at least as much.
+    assert!(closest.0 >= 0.95 * D_MIN_M, "closest approach {:.0} m", closest.0);
+    // And the alarm went: the CPA opened beyond D_min and its hysteresis, or
+    // the target passed and is opening.
+    let rectified = rectified.unwrap_or_else(|| panic!("cpa alarm never rectified: {}", run.line()));
+    println!("crossing: alarm rectified at {rectified:.0} s");
+    assert!(rectified > raised + 30.0, "rectified at {rectified:.0} s, raised at {raised:.0} s");
+}
+
+#[test]
+fn a_shoal_ahead_is_warned_of_before_the_safety_depth_and_a_gnss_jump_is_caught_by_dead_reckoning() {
+    let run = sail("shoal-ahead", "sea-trial", 0.0);
+    run.engaged_at();
+    // The sounder was heard throughout, and the GNSS quality was good.
+    assert!(run.raisings("depth_lost").is_empty(), "{}", run.line());
+    assert!(run.raisings("position_integrity").is_empty(), "{}", run.line());
+    // The depth trend warns while there is still water: the slope begins at
+    // 81 s; at 0.16 m/s the safety depth is 120 s away (the warning's
+    // horizon) at about 137 s, the fit over a 60 s window lagging a little.
+    let trend = run.raisings("depth_trend");
+    let (warned, _) = *trend.first().unwrap_or_else(|| panic!("no depth_trend warning: {}", run.line()));
+    let shallow = run.raisings("shallow_water");
+    let (alarmed, _) = *shallow.first().unwrap_or_else(|| panic!("no shallow_water alarm: {}", run.line()));
+    println!("shoal: depth trend warned at {warned:.0} s, shallow water alarm at {alarmed:.0} s (chart: 257 s)");
+    assert!((81.0..200.0).contains(&warned), "depth_trend at {warned:.0} s");
+    // At the safety depth on the chart, a few soundings late (the median of five).
+    assert!((252.0..268.0).contains(&alarmed), "shallow_water at {alarmed:.0} s");
+    assert!(alarmed - warned > 60.0, "warned only {:.0} s before", alarmed - warned);
+    assert_eq!(shallow.len(), 1, "shallow_water raised again: {shallow:?}");
+    // The 200 m jump at 270 s: caught by dead reckoning at once, and not before.
+    let jumps = run.raisings("position_disagreement");
+    let (caught, _) = *jumps.first().unwrap_or_else(|| panic!("no position_disagreement alarm: {}", run.line()));
+    println!("jump: position disagreement alarm at {caught:.0} s (jump at 270 s)");
+    // (The summary's times count from the first /clock, a fraction of a second off the simulator's.)
+    assert!((269.0..274.0).contains(&caught), "position_disagreement at {caught:.1} s");
 }

@@ -22,6 +22,9 @@ wind: { from_deg: 45.0, speed_kn: 20.0 }
 antenna: { forward_m: -38.0, starboard_m: 2.5, up_m: 24.0 }
 steering: rudder_order
 order_timeout_s: 2.0
+# Sea bed for the echo sounder (DPT): flat, 60 m; the transducer 7.9 m below the waterline, as
+# the sensor bridge's depth.transducer_depth_m says.
+depth: { default_m: 60, transducer_depth_m: 7.9 }
 # The whole route at the simulated 12 kn (the plan slows to 10 and 8 kn on
 # the last legs; vessel-sim has no engine orders) and a few minutes beyond
 # the last waypoint, in heading hold.

@@ -22,6 +22,12 @@ uint8 KIND_DEAD_RECKONING = 12     # the track controller steers on dead reckoni
 uint8 KIND_LINK_LOST = 13          # no heartbeat from the post in command (vessel-link): minimal risk condition
 uint8 KIND_DANGEROUS_TARGET = 14   # an AIS target's CPA below D_min within T_min (traffic monitor)
 uint8 KIND_LOST_TARGET = 15        # an AIS target stopped reporting (traffic monitor; IEC 62388 lost target)
+uint8 KIND_SHALLOW_WATER = 16      # depth under keel below the safety depth (safety monitor)
+uint8 KIND_DEPTH_TREND = 17        # depth under keel falling towards the safety depth (safety monitor)
+uint8 KIND_POSITION_INTEGRITY = 18 # estimated radial position error beyond its limit (safety monitor)
+uint8 KIND_POSITION_DISAGREEMENT = 19 # primary and secondary position sources disagree (safety monitor; MSC.74(69))
+uint8 KIND_SWEPT_PATH = 20         # swept path's margin to the fairway edge below d_min (safety monitor)
+uint8 KIND_PLAN_REFUSED = 21       # a route refused by the plan check: leaves the fairway, too near its edge, too shallow (planner)
 uint8 kind
 
 # Present priority (an escalated warning shows ALARM) and the priority the

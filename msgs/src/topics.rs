@@ -151,6 +151,12 @@ pub const ALARMS_CONDITIONS: Topic<AlertCondition> = Topic::new(
     Qos::EVENTS,
     "alert conditions of other monitors (link loss, ...) for the alert list of the deviation alarm",
 );
+pub const TRAFFIC_TARGETS: Topic<TrafficPicture> = Topic::new(
+    "traffic/targets",
+    Qos::LATCHED_STATE,
+    "the traffic monitor's AIS targets, 1 Hz: range, bearing, CPA/TCPA against D_min/T_min, dangerous and lost, and \
+     the avoidance proposals for a dangerous one (advice for the operator, never an order)",
+);
 pub const ALARMS_DEVIATION: Topic<TrackDeviation> = Topic::new(
     "alarms/deviation",
     Qos::SENSOR_STREAM,
@@ -231,6 +237,7 @@ pub fn all() -> Vec<TopicInfo> {
         ALARMS_DEVIATION.info(),
         ALARMS_ACK.info(),
         ALARMS_CONDITIONS.info(),
+        TRAFFIC_TARGETS.info(),
         SHORE_ALARM_ACK.info(),
         SHORE_COMMAND.info(),
         SHORE_AUTHORITY.info(),

@@ -410,6 +410,12 @@ impl Alert {
     pub const KIND_LINK_LOST: u8 = 13;
     pub const KIND_DANGEROUS_TARGET: u8 = 14;
     pub const KIND_LOST_TARGET: u8 = 15;
+    pub const KIND_SHALLOW_WATER: u8 = 16;
+    pub const KIND_DEPTH_TREND: u8 = 17;
+    pub const KIND_POSITION_INTEGRITY: u8 = 18;
+    pub const KIND_POSITION_DISAGREEMENT: u8 = 19;
+    pub const KIND_SWEPT_PATH: u8 = 20;
+    pub const KIND_PLAN_REFUSED: u8 = 21;
     pub const PRIORITY_CAUTION: u8 = 0;
     pub const PRIORITY_WARNING: u8 = 1;
     pub const PRIORITY_ALARM: u8 = 2;
@@ -680,6 +686,95 @@ pub struct AlertCondition {
 }
 crate::ros_message!(AlertCondition, "usv_msgs", "AlertCondition", "../msg/AlertCondition.msg", [Header]);
 
+/// `usv_msgs/msg/TrafficTarget`: one AIS target of the traffic picture.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TrafficTarget {
+    pub mmsi: u32,
+    pub name: String,
+    pub call_sign: String,
+    pub ship_type: u8,
+    pub length_m: f64,
+    pub beam_m: f64,
+    pub ais_class: u8,
+    pub navigation_status: u8,
+    pub latitude_rad: f64,
+    pub longitude_rad: f64,
+    pub course_rad: f64,
+    pub speed_mps: f64,
+    pub course_source: u8,
+    pub heading_valid: bool,
+    pub heading_rad: f64,
+    pub age_s: f64,
+    pub lost: bool,
+    pub lost_warning: bool,
+    pub relative_valid: bool,
+    pub range_m: f64,
+    pub bearing_rad: f64,
+    pub relative_course_rad: f64,
+    pub relative_speed_mps: f64,
+    pub cpa_valid: bool,
+    pub cpa_m: f64,
+    pub tcpa_s: f64,
+    pub dangerous: bool,
+    pub advice_valid: bool,
+    pub manoeuvre_needed: bool,
+    pub goal_m: f64,
+    pub turn_rudder_rad: f64,
+    pub starboard_valid: bool,
+    pub starboard_alteration_rad: f64,
+    pub starboard_course_rad: f64,
+    pub starboard_turn_time_s: f64,
+    pub starboard_cpa_m: f64,
+    pub starboard_tcpa_s: f64,
+    pub starboard_conflicts: Vec<u32>,
+    pub port_valid: bool,
+    pub port_alteration_rad: f64,
+    pub port_course_rad: f64,
+    pub port_turn_time_s: f64,
+    pub port_cpa_m: f64,
+    pub port_tcpa_s: f64,
+    pub port_conflicts: Vec<u32>,
+    pub reduced_speed_valid: bool,
+    pub reduced_speed_mps: f64,
+    pub reduced_speed_time_constant_s: f64,
+    pub reduced_speed_cpa_m: f64,
+    pub reduced_speed_tcpa_s: f64,
+    pub reduced_speed_conflicts: Vec<u32>,
+}
+crate::ros_message!(TrafficTarget, "usv_msgs", "TrafficTarget", "../msg/TrafficTarget.msg", []);
+impl TrafficTarget {
+    pub const CLASS_A: u8 = 0;
+    pub const CLASS_B: u8 = 1;
+    pub const COURSE_OVER_GROUND: u8 = 0;
+    pub const COURSE_HEADING: u8 = 1;
+    pub const COURSE_STATIONARY: u8 = 2;
+}
+
+/// `usv_msgs/msg/TrafficPicture` (`traffic/targets`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TrafficPicture {
+    pub header: Header,
+    pub seq: u32,
+    pub own_valid: bool,
+    pub own_latitude_rad: f64,
+    pub own_longitude_rad: f64,
+    pub own_course_rad: f64,
+    pub own_speed_mps: f64,
+    pub velocity_source: u8,
+    pub cpa_limit_m: f64,
+    pub tcpa_limit_s: f64,
+    pub cpa_hysteresis_m: f64,
+    pub tcpa_hysteresis_s: f64,
+    pub tracked_count: u32,
+    pub targets: Vec<TrafficTarget>,
+}
+crate::ros_message!(TrafficPicture, "usv_msgs", "TrafficPicture", "../msg/TrafficPicture.msg", [Header, TrafficTarget]);
+impl TrafficPicture {
+    pub const VELOCITY_NONE: u8 = 0;
+    pub const VELOCITY_OVER_GROUND: u8 = 1;
+    pub const VELOCITY_THROUGH_WATER: u8 = 2;
+}
+
 /// Every `usv_msgs` type, for tests that check the `.msg` files and the build list.
 pub fn all_types() -> Vec<crate::TypeInfo> {
     use crate::RosMessage;
@@ -710,6 +805,8 @@ pub fn all_types() -> Vec<crate::TypeInfo> {
         SensorStream::type_info(),
         ShoreHeartbeat::type_info(),
         TrackDeviation::type_info(),
+        TrafficPicture::type_info(),
+        TrafficTarget::type_info(),
         Trajectory::type_info(),
         TrajectoryPoint::type_info(),
         TrajectorySegment::type_info(),

@@ -472,6 +472,95 @@ fn samples() -> Cases {
     );
     c.add("default", AlertCondition::default());
 
+    // --- traffic ------------------------------------------------------------------
+    let dangerous = TrafficTarget {
+        mmsi: 272_123_456,
+        name: "ВОЛНА-7".into(),
+        call_sign: "UTAB".into(),
+        ship_type: 70,
+        length_m: 182.0,
+        beam_m: 28.5,
+        ais_class: TrafficTarget::CLASS_A,
+        navigation_status: 0,
+        latitude_rad: 0.80901,
+        longitude_rad: 0.54321,
+        course_rad: 4.712_388_98,
+        speed_mps: 6.17,
+        course_source: TrafficTarget::COURSE_OVER_GROUND,
+        heading_valid: true,
+        heading_rad: 4.70,
+        age_s: 1.5,
+        lost: false,
+        lost_warning: false,
+        relative_valid: true,
+        range_m: 5930.5,
+        bearing_rad: 0.8961,
+        relative_course_rad: 3.9270,
+        relative_speed_mps: 8.73,
+        cpa_valid: true,
+        cpa_m: 654.8,
+        tcpa_s: 675.25,
+        dangerous: true,
+        advice_valid: true,
+        manoeuvre_needed: true,
+        goal_m: 1852.0,
+        turn_rudder_rad: 0.1745,
+        starboard_valid: true,
+        starboard_alteration_rad: 0.4363,
+        starboard_course_rad: 0.4363,
+        starboard_turn_time_s: 61.5,
+        starboard_cpa_m: 1852.5,
+        starboard_tcpa_s: 512.0,
+        starboard_conflicts: vec![],
+        port_valid: false,
+        port_alteration_rad: 0.0,
+        port_course_rad: 0.0,
+        port_turn_time_s: 0.0,
+        port_cpa_m: 0.0,
+        port_tcpa_s: 0.0,
+        port_conflicts: vec![211_000_001, 999_999_999],
+        reduced_speed_valid: true,
+        reduced_speed_mps: 2.25,
+        reduced_speed_time_constant_s: 180.0,
+        reduced_speed_cpa_m: 1853.0,
+        reduced_speed_tcpa_s: 840.0,
+        reduced_speed_conflicts: vec![211_000_001],
+    };
+    c.add("dangerous, with proposals", dangerous.clone());
+    c.add("default", TrafficTarget::default());
+    c.add(
+        "one dangerous, one lost",
+        TrafficPicture {
+            header: header(29, 5, ""),
+            seq: 4_000_000_001,
+            own_valid: true,
+            own_latitude_rad: 0.80285,
+            own_longitude_rad: 0.54105,
+            own_course_rad: 0.0,
+            own_speed_mps: 6.17,
+            velocity_source: TrafficPicture::VELOCITY_OVER_GROUND,
+            cpa_limit_m: 1852.0,
+            tcpa_limit_s: 720.0,
+            cpa_hysteresis_m: 185.2,
+            tcpa_hysteresis_s: 30.0,
+            tracked_count: 3,
+            targets: vec![
+                dangerous,
+                TrafficTarget {
+                    mmsi: 211_000_001,
+                    ais_class: TrafficTarget::CLASS_B,
+                    navigation_status: 15,
+                    course_source: TrafficTarget::COURSE_STATIONARY,
+                    age_s: 65.0,
+                    lost: true,
+                    lost_warning: true,
+                    ..TrafficTarget::default()
+                },
+            ],
+        },
+    );
+    c.add("default", TrafficPicture::default());
+
     // --- the shore link -----------------------------------------------------------
     c.add(
         "resynchronised",

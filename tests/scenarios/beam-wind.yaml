@@ -20,4 +20,7 @@ order_timeout_s: 2.0
 seed: 14
 current: { set_deg: 0.0, drift_kn: 0.0 }
 wind: { from_deg: 0.0, speed_kn: 25.0 }
+# Sea bed for the echo sounder (DPT): flat, 60 m; the transducer 7.9 m below the waterline, as
+# the sensor bridge's depth.transducer_depth_m says.
+depth: { default_m: 60, transducer_depth_m: 7.9 }
 duration_s: 560

@@ -16,5 +16,8 @@ order_timeout_s: 2.0
 seed: 11
 current: { set_deg: 0.0, drift_kn: 0.0 }
 wind: { from_deg: 0.0, speed_kn: 0.0 }
+# Sea bed for the echo sounder (DPT): flat, 60 m; the transducer 7.9 m below the waterline, as
+# the sensor bridge's depth.transducer_depth_m says.
+depth: { default_m: 60, transducer_depth_m: 7.9 }
 # Through the turn and most of the second leg (WP 3 at about 980 s).
 duration_s: 900

@@ -36,6 +36,9 @@ wind: { from_deg: 200.0, speed_kn: 10.0 }
 antenna: { forward_m: 4.0, starboard_m: 0.6, up_m: 9.0 }
 steering: rudder_order
 order_timeout_s: 2.0
+# Sea bed for the echo sounder (DPT): flat, 16 m; the transducer 2.2 m below the waterline, as
+# the sensor bridge's depth.transducer_depth_m says.
+depth: { default_m: 16, transducer_depth_m: 2.2 }
 # The plan's passage time at its speeds (8, 6, 5 kn, then slow ahead → half
 # astern to a stop at WP 3) is 861 s; 900 s covers it with the time the shore
 # post takes to engage track control. At a steady 8 kn the simulated ship is

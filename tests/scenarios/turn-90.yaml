@@ -19,4 +19,7 @@ order_timeout_s: 2.0
 seed: 15
 current: { set_deg: 90.0, drift_kn: 0.5 }
 wind: { from_deg: 315.0, speed_kn: 15.0 }
+# Sea bed for the echo sounder (DPT): flat, 60 m; the transducer 7.9 m below the waterline, as
+# the sensor bridge's depth.transducer_depth_m says.
+depth: { default_m: 60, transducer_depth_m: 7.9 }
 duration_s: 900

@@ -575,6 +575,15 @@ pub fn alert_kind_name(kind: u8) -> String {
         Alert::KIND_STALE_PLAN => "stale_plan",
         Alert::KIND_TRACK_CONTROL => "track_control",
         Alert::KIND_DEAD_RECKONING => "dead_reckoning",
+        Alert::KIND_LINK_LOST => "link_lost",
+        Alert::KIND_DANGEROUS_TARGET => "dangerous_target",
+        Alert::KIND_LOST_TARGET => "lost_target",
+        Alert::KIND_SHALLOW_WATER => "shallow_water",
+        Alert::KIND_DEPTH_TREND => "depth_trend",
+        Alert::KIND_POSITION_INTEGRITY => "position_integrity",
+        Alert::KIND_POSITION_DISAGREEMENT => "position_disagreement",
+        Alert::KIND_SWEPT_PATH => "swept_path",
+        Alert::KIND_PLAN_REFUSED => "plan_refused",
         other => return format!("unknown({other})"),
     };
     name.to_owned()

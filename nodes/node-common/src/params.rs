@@ -135,6 +135,17 @@ fn merge(into: &mut Value, from: Value) {
     }
 }
 
+/// A path as written in a parameter file (a ship file, a fairway file):
+/// relative to that file's directory, so a parameter directory can be moved
+/// whole; absolute, or without a parameter file, as it stands.
+pub fn resolve_path(path: &str, params_file: Option<&Path>) -> std::path::PathBuf {
+    let p = Path::new(path);
+    match params_file.and_then(|f| f.parent()) {
+        Some(dir) if p.is_relative() => dir.join(p),
+        _ => p.to_owned(),
+    }
+}
+
 /// The defaults as a parameter file a user can start from.
 pub fn defaults_yaml<P: NodeParams>(node_name: &str) -> String {
     let mut inner = Mapping::new();

@@ -130,6 +130,7 @@ fn run(args: &Args) -> Result<i32, usv_node::StartError> {
         topics::SENSORS_RUDDER.info(),
         topics::CONTROL_RUDDER_ORDER.info(),
         topics::CONTROL_HEADING_ORDER.info(),
+        topics::TRAFFIC_TARGETS.info(),
     ];
     let publishes = [
         topics::SHORE_HEARTBEAT.info(),
@@ -216,6 +217,7 @@ fn run(args: &Args) -> Result<i32, usv_node::StartError> {
         feed!(topics::SENSORS_RUDDER, Input::Rudder);
         feed!(topics::CONTROL_RUDDER_ORDER, Input::RudderOrder);
         feed!(topics::CONTROL_HEADING_ORDER, Input::HeadingOrder);
+        feed!(topics::TRAFFIC_TARGETS, |m| Input::Traffic(Box::new(m)));
     }
     drop(tx);
     let mut spinners = Vec::new();

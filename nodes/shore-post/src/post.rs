@@ -6,13 +6,13 @@
 //! plan), and reports the outcome. The shell sends, logs and shows.
 
 use crate::link::{Link, ShoreTopic};
-use crate::view::{VesselView, mode_name};
+use crate::view::{Side, VesselView, mode_name};
 use usv_msgs::builtin_interfaces::Time;
 use usv_msgs::std_msgs::Header;
 use usv_msgs::usv::{
     AlarmAck, Alert, AlertList, CgState, CommandAuthority, CommandResult, ControlCommand, ControlStatus,
-    CurrentEstimate, HeadingOrder, Route, RouteWaypoint, Rudder, RudderOrder, ShoreHeartbeat, Trajectory,
-    VesselHeartbeat,
+    CurrentEstimate, HeadingOrder, Route, RouteWaypoint, Rudder, RudderOrder, ShoreHeartbeat, TrafficPicture,
+    Trajectory, VesselHeartbeat,
 };
 
 /// Steering modes an operator can order.
@@ -88,6 +88,13 @@ pub enum Action {
     WaitMode(u8),
     /// Print the picture once.
     Status,
+    /// Steer the traffic monitor's proposed course alteration for this
+    /// target (heading hold on the new course): the operator's decision,
+    /// resolved against the latest picture when it starts.
+    Proposal {
+        mmsi: u32,
+        side: Side,
+    },
 }
 
 impl Action {
@@ -106,6 +113,7 @@ impl Action {
             Action::WaitAlert { id, .. } => format!("wait for alert {id}"),
             Action::WaitMode(m) => format!("wait for mode {}", mode_name(*m)),
             Action::Status => "status".into(),
+            Action::Proposal { mmsi, side } => format!("steer the {} proposal for {mmsi}", side.name()),
         }
     }
 
@@ -132,6 +140,9 @@ pub enum Input {
     Rudder(Rudder),
     RudderOrder(RudderOrder),
     HeadingOrder(HeadingOrder),
+    /// The traffic monitor's picture (traffic/targets): shown, its
+    /// proposals never sent.
+    Traffic(Box<TrafficPicture>),
     /// Start an action (one at a time: a second one while one runs is refused).
     Action(Action),
     /// One heartbeat period.
@@ -280,6 +291,7 @@ impl Post {
             Input::Rudder(r) => self.view.rudder = Some(r),
             Input::RudderOrder(r) => self.view.rudder_order = Some(r),
             Input::HeadingOrder(h) => self.view.heading_order = Some(h),
+            Input::Traffic(p) => self.view.on_traffic(*p, now),
             Input::Action(a) => self.start(a, now, &mut out),
             Input::Tick => {
                 let (hb, went_down) = self.link.heartbeat(now);
@@ -321,6 +333,24 @@ impl Post {
             out.push(Output::Done { ok: true, text: self.view.summary(&self.link, now) });
             return;
         }
+        let action = match action {
+            Action::Proposal { mmsi, side } => match self.view.proposed_heading(mmsi, side, now) {
+                Ok((heading_rad, what)) => {
+                    out.push(Output::Log {
+                        level: Level::Info,
+                        text: format!("operator takes the traffic proposal: {what}"),
+                    });
+                    Action::Mode(ModeOrder::Heading { heading_rad: Some(heading_rad) })
+                }
+                Err(reason) => {
+                    let text = format!("{}: refused here: {reason}", action.describe());
+                    out.push(Output::Log { level: Level::Warning, text: text.clone() });
+                    out.push(Output::Done { ok: false, text });
+                    return;
+                }
+            },
+            other => other,
+        };
         let deadline = match action {
             Action::Wait(s) => Time::from_nanos(now.to_nanos() + (s.max(0.0) * 1e9) as i64),
             _ => Time::from_nanos(now.to_nanos() + (self.action_timeout_s * 1e9) as i64),

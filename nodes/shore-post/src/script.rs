@@ -9,6 +9,7 @@
 //! ack ALERT_ID | silence ALERT_ID
 //! route FILE                      (RTZ or CSV waypoint table)
 //! wait SECONDS | wait-sync | wait-mode MODE | wait-alert ALERT_ID [STATE ...]
+//! proposal MMSI starboard|port   (steer the traffic monitor's proposed alteration: heading hold on its course)
 //! status
 //! vessel NAMESPACE                (the vessel the next commands go to)
 //! retry SECONDS COMMAND ...       (again every second until done or SECONDS pass)
@@ -17,6 +18,7 @@
 //! STATE: active, unacknowledged, silenced, acknowledged, rectified, normal.
 
 use crate::post::{Action, ModeOrder};
+use crate::view::Side;
 use std::path::PathBuf;
 use usv_msgs::usv::{Alert, ControlStatus};
 
@@ -230,6 +232,17 @@ fn one(t: &[String]) -> Result<Step, String> {
             nargs(0)?;
             Action::Status
         }
+        "proposal" => {
+            nargs(2)?;
+            let id = arg(1, "MMSI")?;
+            let mmsi: u32 = id.parse().map_err(|_| format!("MMSI {id:?} is not a number"))?;
+            let side = match arg(2, "side")?.as_str() {
+                "starboard" | "stbd" => Side::Starboard,
+                "port" => Side::Port,
+                other => return Err(format!("side {other:?}: starboard or port (a speed reduction is not steered)")),
+            };
+            Action::Proposal { mmsi, side }
+        }
         other => return Err(format!("unknown command {other:?}")),
     };
     Ok(Step::Action(step))
@@ -265,10 +278,13 @@ mod tests {
             "take; mode heading 270 # west\nmode rudder -10; mode track trial 3\n\
              ack deviation; silence \"wheel_over/WP 3\"; handover \"shore post 2\"; accept; release\n\
              wait 2.5; wait-sync; wait-mode track; wait-alert link_lost active; route r.csv; vessel /usv2; status; mode stop\n\
-             retry 30 mode track; timeout 300",
+             retry 30 mode track; timeout 300; proposal 272000001 starboard",
         )
         .unwrap();
-        assert_eq!(s.len(), 19);
+        assert_eq!(s.len(), 20);
+        assert_eq!(s[19], Step::Action(Action::Proposal { mmsi: 272000001, side: Side::Starboard }));
+        assert!(parse("proposal 272000001 speed").is_err_and(|e| e.reason.contains("not steered")));
+        assert!(parse("proposal CROSSER port").is_err());
         assert_eq!(s[18], Step::Timeout(300.0));
         assert_eq!(
             s[17],

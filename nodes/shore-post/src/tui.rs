@@ -1,8 +1,10 @@
 //! The operator's terminal UI (ratatui on crossterm): a header line per
 //! watched vessel, and for the selected one the navigation picture, a small
-//! chart of the plan and the track made good, the alert list with its BAM
-//! states, the operator's log and the vessel's answers, and a command line
-//! in the [`crate::script`] language.
+//! chart of the plan, the track made good and the AIS targets, the alert
+//! list with its BAM states, the traffic (dangerous, lost and near targets
+//! with their CPA and the traffic monitor's proposals — shown, never sent:
+//! the operator decides), the operator's log and the vessel's answers, and a
+//! command line in the [`crate::script`] language.
 //!
 //! Nothing is sent without a confirmation: every key or command line that
 //! would send something to a vessel first asks "Send `ack xte` to /usv?
@@ -22,7 +24,10 @@
 
 use crate::post::{Action, Post};
 use crate::script::{self, Step};
-use crate::view::{CABLE_M, bearing, distance, knots, lag, latitude, longitude, mode_name, priority_name, xte};
+use crate::view::{
+    CABLE_M, bearing, distance, knots, lag, latitude, longitude, mode_name, priority_name, proposals, shown_targets,
+    target_line, xte,
+};
 use ratatui::Frame;
 use ratatui::Terminal;
 use ratatui::backend::CrosstermBackend;
@@ -864,7 +869,14 @@ fn render_body(frame: &mut Frame, area: Rect, ui: &UiState, post: &Post, now: Ti
             render_nav(frame, top, nav);
         }
     }
+    let traffic = traffic_lines(post);
+    let traffic_h =
+        if traffic.is_empty() || alerts.height < 8 { 0 } else { (traffic.len() as u16 + 2).min(alerts.height / 2) };
+    let [alerts, traffic_area] = Layout::vertical([Constraint::Min(0), Constraint::Length(traffic_h)]).areas(alerts);
     render_alerts(frame, alerts, ui, post, now);
+    if traffic_h > 0 {
+        render_traffic(frame, traffic_area, post, now, traffic);
+    }
     if bottom.height > 0 {
         if bottom.width >= 100 {
             let [left, right] =
@@ -875,6 +887,44 @@ fn render_body(frame: &mut Frame, area: Rect, ui: &UiState, post: &Post, now: Ti
             render_log(frame, bottom, log);
         }
     }
+}
+
+/// The traffic panel's lines: a line per dangerous, lost or near target
+/// (dangerous red and bold, lost yellow), and under a dangerous one a line
+/// per proposal. Empty without a traffic picture.
+fn traffic_lines(post: &Post) -> Vec<Line<'static>> {
+    let Some(p) = &post.view.traffic else { return Vec::new() };
+    let shown = shown_targets(p);
+    if shown.is_empty() {
+        return vec![Line::styled("no dangerous, lost or near target", Style::new().fg(Color::DarkGray))];
+    }
+    let mut lines = Vec::new();
+    for t in shown {
+        let style = if t.dangerous {
+            Style::new().fg(Color::Red).add_modifier(Modifier::BOLD)
+        } else if t.lost_warning {
+            Style::new().fg(Color::Yellow)
+        } else {
+            Style::new()
+        };
+        lines.push(Line::styled(target_line(t), style));
+        for (i, option) in proposals(t).into_iter().enumerate() {
+            lines.push(Line::from(vec![
+                Span::styled(if i == 0 { "   proposal: " } else { "             " }, Style::new().fg(Color::DarkGray)),
+                Span::styled(option, Style::new().fg(Color::Cyan)),
+            ]));
+        }
+    }
+    lines
+}
+
+fn render_traffic(frame: &mut Frame, area: Rect, post: &Post, now: Time, lines: Vec<Line<'static>>) {
+    let title = post.view.traffic_title(now).unwrap_or_default();
+    let block = Block::bordered().title(format!(" Traffic: {title} ")).title_bottom(Span::styled(
+        " proposals only: the operator decides, nothing is sent ",
+        Style::new().fg(Color::DarkGray),
+    ));
+    frame.render_widget(Paragraph::new(lines).block(block), area);
 }
 
 fn render_nav(frame: &mut Frame, area: Rect, lines: Vec<Line<'static>>) {
@@ -925,6 +975,15 @@ fn render_chart(frame: &mut Frame, area: Rect, ui: &UiState, post: &Post) {
     };
     let plan: Vec<(f64, f64)> = plan.into_iter().map(xy).collect();
     let track: Vec<(f64, f64)> = track.into_iter().map(xy).collect();
+    // AIS targets (dead-reckoned positions of the last picture); they do not
+    // widen the fitted view, so only those within it are drawn.
+    let targets: Vec<((f64, f64), bool)> = v
+        .traffic
+        .iter()
+        .flat_map(|p| p.targets.iter())
+        .filter(|t| t.latitude_rad.is_finite() && t.longitude_rad.is_finite())
+        .map(|t| (xy((t.latitude_rad, t.longitude_rad)), t.dangerous))
+        .collect();
     // Cells are about twice as high as wide: keep metres per dot equal on both axes.
     let w = f64::from(area.width.saturating_sub(2).max(1));
     let h = f64::from(area.height.saturating_sub(2).max(1)) * 2.0;
@@ -951,6 +1010,17 @@ fn render_chart(frame: &mut Frame, area: Rect, ui: &UiState, post: &Post) {
             }
             ctx.layer();
             ctx.draw(&Points { coords: &track, color: Color::Cyan });
+            ctx.layer();
+            for ((x, y), dangerous) in &targets {
+                if x.abs() < rx && y.abs() < ry {
+                    let style = if *dangerous {
+                        Style::new().fg(Color::Red).add_modifier(Modifier::BOLD)
+                    } else {
+                        Style::new().fg(Color::Yellow)
+                    };
+                    ctx.print(*x, *y, Span::styled(if *dangerous { "▲" } else { "△" }, style));
+                }
+            }
             ctx.layer();
             if cg.is_some() {
                 if let Some(hd) = heading {

@@ -221,3 +221,72 @@ fn one_action_at_a_time() {
     let (ok, text) = done(&post.step(Input::Action(Action::Release), t(1.1))).expect("refused");
     assert!(!ok && text.contains("still busy with take command"), "{text}");
 }
+
+fn crossing_picture(dangerous: bool) -> Input {
+    use usv_msgs::usv::{TrafficPicture, TrafficTarget};
+    Input::Traffic(Box::new(TrafficPicture {
+        header: Header::new(t(0.9), ""),
+        targets: vec![TrafficTarget {
+            mmsi: 272000001,
+            name: "CROSSER".into(),
+            dangerous,
+            advice_valid: dangerous,
+            manoeuvre_needed: dangerous,
+            // 061.2° to starboard from 000.5°: shown as 62°, steered on 062° (061.5°: at least the proposal).
+            starboard_valid: true,
+            starboard_alteration_rad: 61.2f64.to_radians(),
+            starboard_course_rad: 61.7f64.to_radians(),
+            port_valid: false,
+            ..TrafficTarget::default()
+        }],
+        ..TrafficPicture::default()
+    }))
+}
+
+#[test]
+fn a_traffic_proposal_is_steered_as_shown_only_when_the_operator_asks_and_it_stands() {
+    use shore_post::view::Side;
+    let (mut post, _) = synced();
+    // No picture yet: refused here, nothing sent.
+    let out = post.step(Input::Action(Action::Proposal { mmsi: 272000001, side: Side::Starboard }), t(0.5));
+    assert!(!out.iter().any(|o| matches!(o, Output::Command(_))), "{out:?}");
+    let (ok, text) = done(&out).expect("refused");
+    assert!(!ok && text.contains("no traffic picture"), "{text}");
+    // The picture alone sends nothing: a proposal is advice.
+    let out = post.step(crossing_picture(true), t(1.0));
+    assert!(!out.iter().any(|o| matches!(o, Output::Command(_))), "{out:?}");
+    // No port option: refused with the reason.
+    let (ok, text) =
+        done(&post.step(Input::Action(Action::Proposal { mmsi: 272000001, side: Side::Port }), t(1.1))).expect("done");
+    assert!(!ok && text.contains("no alteration to port"), "{text}");
+    // Starboard: heading hold on the whole-degree course the operator was shown.
+    let out = post.step(Input::Action(Action::Proposal { mmsi: 272000001, side: Side::Starboard }), t(1.2));
+    let c = out.iter().find_map(|o| if let Output::Command(c) = o { Some(c.clone()) } else { None }).expect("sent");
+    assert_eq!(c.mode, ControlCommand::MODE_HEADING);
+    assert!((c.heading_rad.to_degrees() - 62.0).abs() < 1e-9, "{}°", c.heading_rad.to_degrees());
+    assert!(
+        out.iter().any(
+            |o| matches!(o, Output::Log { text, .. } if text.contains("alter 62° to starboard → 062° for CROSSER"))
+        ),
+        "{out:?}"
+    );
+}
+
+#[test]
+fn no_proposal_is_steered_from_an_old_picture_or_for_a_target_no_longer_dangerous() {
+    use shore_post::view::Side;
+    let (mut post, _) = synced();
+    post.step(crossing_picture(false), t(1.0));
+    let (ok, text) =
+        done(&post.step(Input::Action(Action::Proposal { mmsi: 272000001, side: Side::Starboard }), t(1.1)))
+            .expect("done");
+    assert!(!ok && text.contains("not dangerous"), "{text}");
+    post.step(crossing_picture(true), t(2.0));
+    let (ok, text) =
+        done(&post.step(Input::Action(Action::Proposal { mmsi: 999, side: Side::Starboard }), t(2.5))).expect("done");
+    assert!(!ok && text.contains("no target 999"), "{text}");
+    let (ok, text) =
+        done(&post.step(Input::Action(Action::Proposal { mmsi: 272000001, side: Side::Starboard }), t(9.0)))
+            .expect("done");
+    assert!(!ok && text.contains("7 s old"), "{text}");
+}

@@ -13,7 +13,7 @@ use usv_msgs::builtin_interfaces::Time;
 use usv_msgs::std_msgs::Header;
 use usv_msgs::usv::{
     Alert, AlertList, CgState, CommandResult, ControlStatus, CurrentEstimate, HeadingOrder, LinkPeer, Rudder,
-    RudderOrder, Trajectory, TrajectoryPoint, TrajectorySegment, VesselHeartbeat,
+    RudderOrder, TrafficPicture, TrafficTarget, Trajectory, TrajectoryPoint, TrajectorySegment, VesselHeartbeat,
 };
 
 const POST: &str = "Odesa-1";
@@ -623,4 +623,145 @@ fn control_characters_from_the_vessel_do_not_reach_the_terminal() {
     p.step(Input::Alerts(Box::new(list)), t(1.0));
     let (rows, _) = screen(&UiState::new(names()), &[p], 120, 40);
     assert!(rows.iter().all(|r| !r.chars().any(char::is_control)));
+}
+
+/// The traffic monitor's picture around the post's CG (46°29.123'N
+/// 030°45.678'E): CROSSER dangerous 1.03 nm off with two proposals, a
+/// lost target, and one 6 nm away that is neither near nor dangerous.
+fn traffic(at: f64) -> TrafficPicture {
+    let (lat0, lon0) = (46.485_383_f64, 30.761_3_f64);
+    // Offsets [nm] north/east to degrees (1' of latitude = 1 nm).
+    let pos = |n_nm: f64, e_nm: f64| (deg(lat0 + n_nm / 60.0), deg(lon0 + e_nm / (60.0 * deg(lat0).cos())));
+    // √(0.5² + 0.9²) = 1.030 nm = 1907 m on atan(0.9/0.5) = 060.9°.
+    let (lat, lon) = pos(0.5, 0.9);
+    let crosser = TrafficTarget {
+        mmsi: 272_000_001,
+        name: "CROSSER".into(),
+        latitude_rad: lat,
+        longitude_rad: lon,
+        relative_valid: true,
+        range_m: 1907.0,
+        bearing_rad: deg(60.9),
+        cpa_valid: true,
+        cpa_m: 240.0,
+        tcpa_s: 283.0,
+        dangerous: true,
+        advice_valid: true,
+        manoeuvre_needed: true,
+        goal_m: 1852.0,
+        starboard_valid: true,
+        starboard_alteration_rad: deg(71.3),
+        starboard_course_rad: deg(116.3),
+        starboard_cpa_m: 1852.4,
+        port_valid: false,
+        reduced_speed_valid: true,
+        reduced_speed_mps: 0.9,
+        reduced_speed_cpa_m: 1855.0,
+        ..TrafficTarget::default()
+    };
+    // √(1.5² + 0.5²) = 1.581 nm = 2928 m on 180° − atan(0.5/1.5) = 161.6°.
+    let (lat, lon) = pos(-1.5, 0.5);
+    let lost = TrafficTarget {
+        mmsi: 211_000_007,
+        latitude_rad: lat,
+        longitude_rad: lon,
+        relative_valid: true,
+        range_m: 2928.0,
+        bearing_rad: deg(161.6),
+        cpa_valid: true,
+        cpa_m: 2500.0,
+        tcpa_s: -30.0,
+        age_s: 75.0,
+        lost: true,
+        lost_warning: true,
+        ..TrafficTarget::default()
+    };
+    let (lat, lon) = pos(6.0, 0.0);
+    let far = TrafficTarget {
+        mmsi: 273_555_555,
+        name: "FAR AWAY".into(),
+        latitude_rad: lat,
+        longitude_rad: lon,
+        relative_valid: true,
+        range_m: 6.0 * 1852.0,
+        cpa_valid: true,
+        cpa_m: 5000.0,
+        tcpa_s: 1800.0,
+        ..TrafficTarget::default()
+    };
+    TrafficPicture {
+        header: Header::new(t(at), ""),
+        seq: 12,
+        own_valid: true,
+        own_latitude_rad: deg(lat0),
+        own_longitude_rad: deg(lon0),
+        own_course_rad: deg(45.0),
+        own_speed_mps: 4.2,
+        velocity_source: TrafficPicture::VELOCITY_OVER_GROUND,
+        cpa_limit_m: 1852.0,
+        tcpa_limit_s: 720.0,
+        cpa_hysteresis_m: 185.2,
+        tcpa_hysteresis_s: 30.0,
+        tracked_count: 3,
+        targets: vec![crosser, lost, far],
+    }
+}
+
+#[test]
+fn the_traffic_panel_shows_the_dangerous_target_its_proposals_and_the_lost_one() {
+    let mut p = post(false);
+    p.step(Input::Traffic(Box::new(traffic(0.0))), t(0.0));
+    let posts = [p];
+    let (rows, buf) = screen(&UiState::new(names()), &posts, 120, 40);
+    assert_shows(
+        &rows,
+        &[
+            "Traffic: 3 targets, 1 dangerous (D_min 1.00 nm, T_min 12 min)",
+            "DANGER CROSSER (272000001)  1.03 nm 060.9°  CPA 0.13 nm (1.3 cb) in 4:43",
+            // 71.3° up to 72°, the new course 116.3° + 0.7°; 0.9 m/s = 1.75 kn down to 1.7 kn.
+            "proposal: alter 72° to starboard → 117° opens CPA to 1.00 nm",
+            "reduce to 1.7 kn opens CPA to 1.00 nm",
+            "LOST   211000007  1.58 nm 161.6°  CPA 1.35 nm (13.5 cb) passed 0:30 ago  (no AIS report for 75 s)",
+            "proposals only: the operator decides, nothing is sent",
+            // The alerts keep their panel above it.
+            "Alerts: 3 active, 2 unacknowledged",
+            "cross-track error 62 m stbd (limit 50 m)",
+        ],
+    );
+    assert!(!has(&rows, "FAR AWAY"), "a target neither near nor dangerous is not listed:\n{}", rows.join("\n"));
+    assert!(!has(&rows, "to port"), "no port option was given");
+    // The dangerous line red and bold, the lost one yellow.
+    let cell_of = |needle: &str| {
+        let y = rows.iter().position(|r| r.contains(needle)).expect(needle);
+        let col = rows[y][..rows[y].find(needle).unwrap()].chars().count();
+        buf[(col as u16, y as u16)].clone()
+    };
+    let danger = cell_of("DANGER CROSSER");
+    assert_eq!(danger.fg, Color::Red);
+    assert!(danger.modifier.contains(Modifier::BOLD));
+    assert_eq!(cell_of("LOST   211000007").fg, Color::Yellow);
+    assert_eq!(cell_of("alter 72°").fg, Color::Cyan);
+    // The dangerous target on the chart, in red.
+    let marker = rows.iter().enumerate().find_map(|(y, r)| r.chars().position(|c| c == '▲').map(|x| (x, y)));
+    let (x, y) = marker.expect("CROSSER on the chart");
+    assert_eq!(buf[(x as u16, y as u16)].fg, Color::Red);
+
+    // An old picture is marked; an empty one says so; small screens do not panic.
+    let (rows, _) = {
+        let mut term = Terminal::new(TestBackend::new(120, 40)).unwrap();
+        term.draw(|f| render(f, &UiState::new(names()), &names(), &posts, t(20.0), &log())).unwrap();
+        let buf = term.backend().buffer().clone();
+        let rows: Vec<String> =
+            (0..40).map(|y| (0..120).map(|x| buf[(x, y)].symbol().to_owned()).collect::<String>()).collect();
+        (rows, buf)
+    };
+    assert_shows(&rows, &["picture 20 s old"]);
+    let mut quiet = post(false);
+    quiet.step(Input::Traffic(Box::new(TrafficPicture { targets: vec![], ..traffic(0.0) })), t(0.0));
+    let (rows, _) = screen(&UiState::new(names()), std::slice::from_ref(&quiet), 120, 40);
+    assert_shows(&rows, &["no dangerous, lost or near target"]);
+    for (w, h) in [(0, 0), (20, 6), (40, 10), (80, 24), (69, 13), (200, 60)] {
+        let mut term = Terminal::new(TestBackend::new(w, h)).unwrap();
+        term.draw(|f| render(f, &UiState::new(names()), &names(), &posts, t(0.0), &log())).unwrap();
+    }
 }

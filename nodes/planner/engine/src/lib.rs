@@ -9,6 +9,8 @@
 //! route  = route::load_route(path)?            // RTZ 1.0/1.1/1.2 or CSV, validated
 //! ship   = ship::Ship::load(path)?             // YAML ship file, validated
 //! plan   = plan::plan(&route, &ship, &settings)?
+//! check  = plan_check::PlanChecker::new(check_settings, Some(FairwayMap::load(areas)?))?
+//! found  = check.check(&plan, &route, &ship)   // every violation, named (empty: the plan may be activated)
 //! json   = export::plan_to_json(&plan)         // `planner plan --out`
 //! svg    = svg::plan_svg(&plan, &route, &SvgOptions::default())
 //! report = turn::turn_report(a_omega_deg_s, t1_s, t2_s, turn_deg, speed_kn)?   // `planner turn`
@@ -23,6 +25,7 @@ pub mod csv;
 pub mod export;
 pub mod geometry;
 pub mod plan;
+pub mod plan_check;
 pub mod route;
 pub mod rtz;
 pub mod ship;
@@ -31,5 +34,6 @@ pub mod turn;
 pub mod wire;
 
 pub use plan::{Plan, PlanError, PlanSettings, PointKind, Segment, TrajectoryPoint, plan};
+pub use plan_check::{CheckSettings, PlanChecker, Violation};
 pub use route::{Route, RouteError, load_route};
 pub use ship::{Ship, ShipError};

@@ -62,6 +62,16 @@ pub struct LegSpec {
     /// Safety coefficient P of the leg in (0, 1] for the route cost
     /// (methods.md §8; CSV `safety`, RTZ has none: 1).
     pub safety_coefficient: Option<f64>,
+    /// The route designer's safety contour and safety depth for the leg
+    /// \[m\] (RTZ `safetyContour`, `safetyDepth`: the ECDIS settings the
+    /// route was checked with). The plan check refuses a leg where either is
+    /// less than the draught plus the under-keel clearance.
+    pub safety_contour_m: Option<f64>,
+    pub safety_depth_m: Option<f64>,
+    /// Least static and dynamic under-keel clearance on the leg \[m\] (RTZ
+    /// `staticUKC`, `dynamicUKC`).
+    pub static_ukc_m: Option<f64>,
+    pub dynamic_ukc_m: Option<f64>,
 }
 
 /// How bad a finding is: errors reject the file, warnings are reported.

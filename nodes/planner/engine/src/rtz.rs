@@ -1021,6 +1021,10 @@ fn build_waypoints(m: &Model, opts: &RtzOptions) -> Vec<Waypoint> {
                 draught_forward_m: num(get("draughtForward")),
                 draught_aft_m: num(get("draughtAft")),
                 safety_coefficient: None,
+                safety_contour_m: num(get("safetyContour")),
+                safety_depth_m: num(get("safetyDepth")),
+                static_ukc_m: num(get("staticUKC")),
+                dynamic_ukc_m: num(get("dynamicUKC")),
             }
         };
         out.push(Waypoint {

@@ -144,6 +144,53 @@ pub fn trajectory_msg(plan: &Plan, route: &Route, plan_id: &str, revision: u32, 
     }
 }
 
+/// The node that raises the plan check's alert condition.
+pub const PLAN_CHECK_SOURCE: &str = "planner";
+/// The condition's id on `alarms/conditions`.
+pub const PLAN_CHECK_ID: &str = "plan_check";
+/// The alert kind of a route refused by the plan check.
+pub const PLAN_CHECK_KIND: u8 = m::Alert::KIND_PLAN_REFUSED;
+
+/// The alert condition of a route refused by the plan check (a warning: the
+/// plan in force stays in force), naming the first violation and the count;
+/// value and limit are the first violation's ([`crate::plan_check::Violation::value_and_limit`]).
+pub fn plan_check_refused(
+    route_name: &str,
+    violations: &[crate::plan_check::Violation],
+    now: Time,
+) -> m::AlertCondition {
+    let (value, limit) = violations.first().map_or((0.0, 0.0), |v| v.value_and_limit());
+    m::AlertCondition {
+        header: Header::new(now, ""),
+        source: PLAN_CHECK_SOURCE.into(),
+        id: PLAN_CHECK_ID.into(),
+        kind: PLAN_CHECK_KIND,
+        priority: m::Alert::PRIORITY_WARNING,
+        active: true,
+        text: format!(
+            "route {route_name} refused by the plan check, plan in force kept: {}",
+            crate::plan_check::summary(violations)
+        ),
+        value,
+        limit,
+    }
+}
+
+/// The same condition cleared: a plan passed the check and is in force.
+pub fn plan_check_cleared(route_name: &str, revision: u32, now: Time) -> m::AlertCondition {
+    m::AlertCondition {
+        header: Header::new(now, ""),
+        source: PLAN_CHECK_SOURCE.into(),
+        id: PLAN_CHECK_ID.into(),
+        kind: PLAN_CHECK_KIND,
+        priority: m::Alert::PRIORITY_WARNING,
+        active: false,
+        text: format!("route {route_name} passed the plan check: plan revision {revision} in force"),
+        value: 0.0,
+        limit: 0.0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,7 +1,7 @@
 //! `planner`: the planner node (default), and the navigator's offline tools.
 //!
 //!   planner [--params-file FILE] ...            ROS 2 node: plan/route in, plan/trajectory out
-//!   planner plan --route FILE --ship FILE [--draught M] --out plan.json [--svg plan.svg]
+//!   planner plan --route FILE --ship FILE [--draught M] [--fairway FILE] --out plan.json [--svg plan.svg]
 //!   planner turn --a-omega DEG_S --t1 S --t2 S --turn DEG --speed-kn KN
 
 mod node;
@@ -48,6 +48,16 @@ struct PlanArgs {
     /// Plan without the braking manoeuvre at the end.
     #[arg(long)]
     no_braking: bool,
+    /// Fairway and no-go areas (GeoJSON) to check the plan against; the
+    /// route's RTZ safety depths are checked in any case.
+    #[arg(long)]
+    fairway: Option<PathBuf>,
+    /// Least distance from the ship's side to the edge of navigable water [m].
+    #[arg(long, default_value_t = planner_engine::CheckSettings::default().d_min_m)]
+    d_min_m: f64,
+    /// Least under-keel clearance against the route's safety depths [m].
+    #[arg(long, default_value_t = planner_engine::CheckSettings::default().under_keel_clearance_m)]
+    under_keel_clearance_m: f64,
     /// Where to write the plan document (JSON).
     #[arg(long)]
     out: PathBuf,
@@ -118,6 +128,23 @@ fn plan_offline(a: PlanArgs) -> Result<(), String> {
     let plan = planner_engine::plan(&route, &ship, &settings).map_err(|e| format!("{}: {e}", a.route.display()))?;
     for w in &plan.warnings {
         eprintln!("planner: warning: {w}");
+    }
+    let areas = match &a.fairway {
+        Some(path) => Some(usv_fairway::FairwayMap::load(path).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let check = planner_engine::CheckSettings { d_min_m: a.d_min_m, under_keel_clearance_m: a.under_keel_clearance_m };
+    let checker = planner_engine::PlanChecker::new(check, areas)?;
+    let violations = checker.check(&plan, &route, &ship);
+    if !violations.is_empty() {
+        for v in &violations {
+            eprintln!("planner: plan check: {v}");
+        }
+        return Err(format!(
+            "{}: refused by the plan check: {}",
+            a.route.display(),
+            planner_engine::plan_check::summary(&violations)
+        ));
     }
     std::fs::write(&a.out, planner_engine::export::plan_to_json(&plan))
         .map_err(|e| format!("{}: {e}", a.out.display()))?;

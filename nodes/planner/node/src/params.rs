@@ -1,9 +1,11 @@
 //! Parameters of the `planner` node: its own (ship file, route file, plan
-//! id, diagnostics period) beside the engine's `PlanSettings`
+//! id, diagnostics period, and the plan check's area file, d_min and
+//! under-keel clearance) beside the engine's `PlanSettings`
 //! (`leg_spacing_m`, `arc_step`, `draught_m`, `default_speed_mps`,
 //! `default_xtd_m`, `braking`), all in one `ros__parameters` map.
 
 use planner_engine::PlanSettings;
+use planner_engine::plan_check::CheckSettings;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use serde_yaml::Mapping;
 use usv_node::params::{check, engine_part, merged_map, take_key};
@@ -25,6 +27,16 @@ pub struct PlannerParams {
     /// many-fragment sample (RustDDS has been seen not to repair it under
     /// load) or a restarted node whose DDS did not hand it over.
     pub republish_period_s: f64,
+    /// Fairway and no-go areas for the plan check (GeoJSON, RFC 7946, see
+    /// `usv_fairway::file`); empty: no area check. A relative path is taken
+    /// from the parameter file's directory. A broken file stops the node.
+    pub fairway_file: String,
+    /// Least distance from the ship's side to the edge of navigable water
+    /// (seed 004's d_min) \[m\], [0, 1000].
+    pub d_min_m: f64,
+    /// Least under-keel clearance against the route's RTZ safetyDepth and
+    /// safetyContour \[m\], [0, 50].
+    pub under_keel_clearance_m: f64,
     /// The engine's settings.
     pub settings: PlanSettings,
 }
@@ -37,12 +49,24 @@ impl Default for PlannerParams {
             plan_id: String::new(),
             diagnostics_period_s: 1.0,
             republish_period_s: 10.0,
+            fairway_file: String::new(),
+            d_min_m: CheckSettings::default().d_min_m,
+            under_keel_clearance_m: CheckSettings::default().under_keel_clearance_m,
             settings: PlanSettings::default(),
         }
     }
 }
 
-const NODE_KEYS: [&str; 5] = ["ship_file", "route_file", "plan_id", "diagnostics_period_s", "republish_period_s"];
+const NODE_KEYS: [&str; 8] = [
+    "ship_file",
+    "route_file",
+    "plan_id",
+    "diagnostics_period_s",
+    "republish_period_s",
+    "fairway_file",
+    "d_min_m",
+    "under_keel_clearance_m",
+];
 
 impl<'de> Deserialize<'de> for PlannerParams {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
@@ -63,6 +87,15 @@ impl<'de> Deserialize<'de> for PlannerParams {
         if let Some(v) = take_key(&mut map, "republish_period_s")? {
             p.republish_period_s = v;
         }
+        if let Some(v) = take_key(&mut map, "fairway_file")? {
+            p.fairway_file = v;
+        }
+        if let Some(v) = take_key(&mut map, "d_min_m")? {
+            p.d_min_m = v;
+        }
+        if let Some(v) = take_key(&mut map, "under_keel_clearance_m")? {
+            p.under_keel_clearance_m = v;
+        }
         p.settings = engine_part(map, &NODE_KEYS)?;
         Ok(p)
     }
@@ -76,6 +109,9 @@ impl Serialize for PlannerParams {
         node.insert("plan_id".into(), self.plan_id.clone().into());
         node.insert("diagnostics_period_s".into(), self.diagnostics_period_s.into());
         node.insert("republish_period_s".into(), self.republish_period_s.into());
+        node.insert("fairway_file".into(), self.fairway_file.clone().into());
+        node.insert("d_min_m".into(), self.d_min_m.into());
+        node.insert("under_keel_clearance_m".into(), self.under_keel_clearance_m.into());
         merged_map::<S>(node, &self.settings)?.serialize(s)
     }
 }
@@ -87,6 +123,8 @@ impl usv_node::NodeParams for PlannerParams {
         if self.republish_period_s != 0.0 {
             check::in_range(&mut problems, "republish_period_s", self.republish_period_s, 1.0, 3600.0, "s");
         }
+        check::in_range(&mut problems, "d_min_m", self.d_min_m, 0.0, 1000.0, "m");
+        check::in_range(&mut problems, "under_keel_clearance_m", self.under_keel_clearance_m, 0.0, 50.0, "m");
         if self.ship_file.is_empty() {
             problems.push("ship_file: required (the ship's particulars, turning and braking tables)".into());
         }
@@ -94,14 +132,7 @@ impl usv_node::NodeParams for PlannerParams {
     }
 }
 
-/// `path` as written in the parameter file: relative to that file's directory.
-pub fn resolve(path: &str, params_file: Option<&std::path::Path>) -> std::path::PathBuf {
-    let p = std::path::Path::new(path);
-    match params_file.and_then(|f| f.parent()) {
-        Some(dir) if p.is_relative() => dir.join(p),
-        _ => p.to_owned(),
-    }
-}
+pub use usv_node::params::resolve_path as resolve;
 
 #[cfg(test)]
 mod tests {
@@ -138,6 +169,24 @@ mod tests {
         let text =
             format!("planner:\n  ros__parameters:\n{}", text.lines().map(|l| format!("    {l}\n")).collect::<String>());
         assert_eq!(load(&text).unwrap(), p);
+    }
+
+    #[test]
+    fn plan_check_parameters_are_read_and_checked() {
+        let p = load(
+            "planner:\n  ros__parameters:\n    ship_file: a.yaml\n    fairway_file: areas/approach.geojson\n    d_min_m: 15\n    under_keel_clearance_m: 0.8\n",
+        )
+        .unwrap();
+        assert_eq!(
+            (p.fairway_file.as_str(), p.d_min_m, p.under_keel_clearance_m),
+            ("areas/approach.geojson", 15.0, 0.8)
+        );
+        for bad in ["d_min_m: -1", "d_min_m: .nan", "under_keel_clearance_m: 60"] {
+            let err = load(&format!("planner:\n  ros__parameters:\n    ship_file: a.yaml\n    {bad}\n"))
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains(bad.split(':').next().unwrap_or("")), "{bad}: {err}");
+        }
     }
 
     #[test]

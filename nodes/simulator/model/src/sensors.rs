@@ -9,8 +9,8 @@
 //!   and transverse (+ to starboard).
 //! - Anemometer: apparent wind, FROM angle relative to the bow in `[0, 2π)`
 //!   and speed (at the CG; no mast lever arm).
-//! - Rudder angle indicator (+ starboard), echo sounder (constant depth,
-//!   optional).
+//! - Rudder angle indicator (+ starboard), echo sounder (a constant depth,
+//!   or the caller's sea bed through [`Sensors::read_at_depth`]; optional).
 //!
 //! Every channel has its own σ and its own random stream (derived from the
 //! one seed and the channel number), so changing one σ does not change the
@@ -224,6 +224,15 @@ impl Sensors {
     /// channel's stream per call, so a run's noise depends only on the seed
     /// and the number of reads.
     pub fn read(&mut self, state: &VesselState) -> SensorReadings {
+        self.read_at_depth(state, self.config.depth_m)
+    }
+
+    /// [`Sensors::read`] with the sounder seeing `depth_below_transducer_m`
+    /// (the caller's sea bed under the ship now) instead of the configured
+    /// constant; `None`: no sounder. The noise streams advance exactly as in
+    /// `read`, so a varying sea bed does not change the noise of any other
+    /// instrument.
+    pub fn read_at_depth(&mut self, state: &VesselState, depth_below_transducer_m: Option<f64>) -> SensorReadings {
         let n = self.config.noise;
         let mut draw = |channel: usize, sigma: f64| self.noise[channel].sample(sigma);
         let white = [draw(0, n.gnss_horizontal_m), draw(1, n.gnss_horizontal_m), draw(2, n.gnss_vertical_m)];
@@ -253,7 +262,7 @@ impl Sensors {
             apparent_wind_angle_rad: wrap_2pi(state.apparent_wind_angle_rad + d_wa),
             apparent_wind_speed_mps: (state.apparent_wind_speed_mps + d_ws).max(0.0),
             rudder_angle_rad: state.rudder_rad + d_rudder,
-            depth_m: self.config.depth_m.map(|d| (d + d_depth).max(0.0)),
+            depth_m: depth_below_transducer_m.map(|d| (d + d_depth).max(0.0)),
         }
     }
 

@@ -10,8 +10,8 @@ use usv_navmath::rhumb::rhumb_inverse;
 use usv_navmath::{Ellipsoid, GeoPoint};
 use vessel_sim_model::sensors::{antenna_position, antenna_velocity_ne};
 use vessel_sim_model::{
-    Current, Environment, InitialState, Inputs, NoiseSigmas, SensorConfig, Sensors, SetDrift, ShipParams, StepError,
-    TrueWind, Vessel, VesselState, Wind,
+    Current, Environment, InitialState, Inputs, NoiseSigmas, SensorConfig, SensorReadings, Sensors, SetDrift,
+    ShipParams, StepError, TrueWind, Vessel, VesselState, Wind,
 };
 
 const WGS84: Ellipsoid = Ellipsoid::WGS84;
@@ -223,6 +223,33 @@ fn noise_free_readings_are_exact() {
     assert!((r.gnss.sog_mps - s.speed_over_ground_mps()).abs() < 1e-12);
     assert!((r.gnss.cog_rad - s.course_over_ground_rad()).abs() < 1e-12);
     assert_eq!(r.time_s, s.time_s);
+}
+
+#[test]
+fn a_sea_bed_of_the_callers_moves_only_the_sounder() {
+    // The same seed read twice: once at the configured 25 m, once over 7.5 m
+    // of the caller's chart. Only the depth differs, by exactly 17.5 m (the
+    // same noise sample), and every other instrument reads the same.
+    let config =
+        SensorConfig { depth_m: Some(25.0), noise: NoiseSigmas::typical(), seed: 11, ..SensorConfig::default() };
+    let env = Environment { current: Current::None, wind: Wind::None };
+    let mut v = vessel(ShipParams::mariner(), 1.0, env);
+    let s = step(&mut v, &Inputs::rudder(0.1), 5.0);
+    let (mut a, mut b) = (sensors(config), sensors(config));
+    for _ in 0..3 {
+        let (ra, rb) = (a.read(&s), b.read_at_depth(&s, Some(7.5)));
+        let (da, db) = (ra.depth_m.unwrap_or(f64::NAN), rb.depth_m.unwrap_or(f64::NAN));
+        assert!((da - db - 17.5).abs() < 1e-12, "{da} vs {db}");
+        assert_eq!(SensorReadings { depth_m: None, ..ra }, SensorReadings { depth_m: None, ..rb });
+    }
+    // No sounder: no depth, and the streams still advance as with one.
+    let (mut c, mut d) = (sensors(config), sensors(config));
+    assert_eq!(c.read_at_depth(&s, None).depth_m, None);
+    d.read(&s);
+    assert_eq!(SensorReadings { depth_m: None, ..c.read(&s) }, SensorReadings { depth_m: None, ..d.read(&s) });
+    // A reading is never negative: 0.1 m of water and 0.1 m σ noise.
+    let mut e = sensors(SensorConfig { noise: NoiseSigmas { depth_m: 0.1, ..NoiseSigmas::NONE }, ..config });
+    assert!((0..200).all(|_| e.read_at_depth(&s, Some(0.1)).depth_m.is_some_and(|x| x >= 0.0)));
 }
 
 /// Sample mean and standard deviation.

@@ -55,22 +55,80 @@ noise:
   wind_speed_kn: 0.6
   rudder_deg: 0.2
   depth_m: 0.1
+  # False echoes of the sounder (fish, aeration): once in every window, at a
+  # random moment, one reading this much shallower. 0 = none (the default).
+  depth_false_echo_m: 0.0
+  depth_false_echo_every_min: 10.0
 
 # GNSS antenna relative to the CG (level ship). Default 0, 0, 0: where the CG
 # reducer's default parameters expect it. Set the reducer's antenna.position_m
 # to [forward, starboard, -up] when you move it.
 antenna: { forward_m: 0.0, starboard_m: 0.0, up_m: 0.0 }
 
-# Optional echo sounder: constant depth below the transducer (DPT), and
-# DPT's offset (+ transducer to waterline, - to keel; 0 = none).
-depth: { below_transducer_m: 25.0, offset_m: 0.0 }
+# Optional echo sounder (DPT, 1 Hz) over a charted sea bed: a flat bottom at
+# default_m with round shoals, each a plateau at depth_m out to radius_m and a
+# slope rising linearly to default_m over slope_m around it; where they
+# overlap, the shallowest. DPT gives the water depth at the transducer less
+# transducer_depth_m (0 where the ship is aground), and DPT's offset field
+# (+ transducer to waterline, - to keel; 0 = none). The transducer is read at
+# the CG unless moved forward/to starboard of it.
+# The old form, a constant depth below the transducer, still works:
+#   depth: { below_transducer_m: 25.0, offset_m: 0.0 }
+depth:
+  default_m: 30.0
+  transducer_depth_m: 8.0
+  offset_m: 8.0                 # so the bridge also gives the depth below the surface
+  transducer_forward_m: 0.0
+  transducer_starboard_m: 0.0
+  shoals:
+    # On the first leg, about 4.5 nm ahead of the start: 9 m on the plateau.
+    - { lat_deg: 46.3470, lon_deg: 30.9231, radius_m: 400.0, depth_m: 9.0, slope_m: 800.0 }
+
+# Other ships: AIS targets, sent as !AIVDM on the same output (talker AI,
+# channels A and B alternating). They sail over the ground on rhumb lines
+# (AIS reports COG/SOG; the current and the wind above do not move them;
+# heading = course). Position reports at the ITU-R M.1371-5 intervals (class
+# A message 1: 10 s up to 14 kn, 3 1/3 s while changing course; 6 s up to
+# 23 kn, 2 s while changing course; 2 s above; class B message 18: 30 s above
+# 2 kn, 3 min below), static data (message 5, or 24 A and B) at the start and
+# every 6 min.
+targets:
+  - mmsi: 272100001           # 9 digits
+    name: DNIPRO TRADER       # at most 20 characters: A-Z 0-9 space and !"#$%&'()*+,-./:;<=>?[\]^_
+    call_sign: UBCD7          # optional, at most 7
+    class: A                  # A (default) or B
+    ship_type: 70             # ITU code; default 70, cargo
+    # Optional: the AIS antenna from bow, stern, port side, starboard side [m].
+    dimensions: { to_bow_m: 150, to_stern_m: 40, to_port_m: 14, to_starboard_m: 16 }
+    # Either an absolute start { lat_deg, lon_deg, course_deg, speed_kn } or an
+    # encounter with the own ship: placed so that, if she kept her start
+    # course and speed over ground (current and leeway included) and the
+    # target its own, the CPA would be cpa_m at tcpa_s. cpa_side is the side
+    # of the OWN ship the target is on at the CPA (starboard: relative bearing
+    # from her start heading in 0-180 deg). This one crosses from starboard
+    # and passes 0.5 nm ahead of her (on her port bow) in 15 min.
+    encounter: { tcpa_s: 900, cpa_m: 926, cpa_side: port, course_deg: 135, speed_kn: 14 }
+    # Course and/or speed alterations, at turn_rate_deg_min (default 30) and
+    # speed_change_kn_min (default 1); a course change goes the short way.
+    changes:
+      - { at_s: 1500, course_deg: 180 }
+    turn_rate_deg_min: 30
+    speed_change_kn_min: 1
+    # The target stops transmitting from this time on (a lost target).
+    silent_from_s: 2400
+  - mmsi: 272100002
+    name: SEA FOX
+    class: B
+    ship_type: 37             # pleasure craft
+    start: { lat_deg: 46.36, lon_deg: 30.95, course_deg: 45, speed_kn: 6 }
 
 # Faults, active from at_s for duration_s (simulation time):
 #   gnss_dropout              no GGA, RMC, VTG, GST (ZDA goes on)
 #   position_jump  jump_m     GGA/RMC position moved jump_m north (negative: south)
 #   frozen_heading            HDT keeps its value at the fault's start, ROT reads 0
-#   silent         sensor     gnss | gyro | log | wind | rudder | depth stops talking
+#   silent         sensor     gnss | gyro | log | wind | rudder | depth | ais stops talking
 #   garbage        lines_per_s  non-NMEA lines and bad checksums on the same output
+#   bottom_lost               the sounder loses the bottom: DPT with an empty depth
 faults:
   - { at_s: 120, duration_s: 30, kind: gnss_dropout }
   - { at_s: 200, duration_s: 10, kind: position_jump, jump_m: 50.0 }
@@ -78,6 +136,7 @@ faults:
   - { at_s: 300, duration_s: 15, kind: silent, sensor: gyro }
   - { at_s: 330, duration_s: 15, kind: silent, sensor: log }
   - { at_s: 360, duration_s: 10, kind: garbage, lines_per_s: 5.0 }
+  - { at_s: 420, duration_s: 20, kind: bottom_lost }
 
 # What the ship obeys: rudder_order (control/rudder_order to the steering
 # gear, the default) or heading_order (control/heading_order to the built-in

@@ -153,6 +153,7 @@ fn diagnostic_values(sim: &Simulator, s: &SimStatus, output: &OutputTarget, sent
             "faults_active",
             if s.active_faults.is_empty() { "none".into() } else { s.active_faults.join(", ") },
         ),
+        KeyValue::new("ais_targets", sim.scenario().targets.len()),
         KeyValue::new("lines_sent", sent),
         KeyValue::new("send_failures", failures),
         KeyValue::new("output", output),
@@ -201,6 +202,11 @@ fn run(args: &Args) -> Result<(), StartError> {
         output = %output,
         duration_s = ?scenario.duration_s,
         faults = scenario.faults.len(),
+        ais_targets = scenario.targets.len(),
+        sounder = scenario.sounder.as_ref().map_or("none", |s| match s.bottom {
+            vessel_sim::scenario::Bottom::BelowTransducer(_) => "constant depth",
+            vessel_sim::scenario::Bottom::Chart { .. } => "chart",
+        }),
         rates = %rates.join(", "),
         "scenario loaded"
     );

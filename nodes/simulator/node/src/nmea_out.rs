@@ -67,6 +67,11 @@ impl Utc {
         format!("{h:02}{m:02}{:02}.{:02}", rem / 100, rem % 100)
     }
 
+    /// The second of the minute, 0–59 (AIS time stamps).
+    pub fn second(self) -> u8 {
+        ((self.centis.rem_euclid(6000)) / 100) as u8
+    }
+
     /// (year, month, day) of the proleptic Gregorian calendar.
     pub fn date(self) -> (i64, u32, u32) {
         civil_from_days(self.centis.div_euclid(CENTIS_PER_DAY))
@@ -239,9 +244,11 @@ pub fn rsa(talker: &str, rudder_rad: f64) -> String {
 }
 
 /// DPT: `depth,offset,` (metres below the transducer; offset + to the
-/// waterline, − to the keel; 0 = none).
-pub fn dpt(talker: &str, depth_m: f64, offset_m: f64) -> String {
-    let mut body = format!("{talker}DPT,{:.2},", depth_m.max(0.0));
+/// waterline, − to the keel; 0 = none). No depth (the bottom is lost): the
+/// depth field empty, as sounders send it.
+pub fn dpt(talker: &str, depth_m: Option<f64>, offset_m: f64) -> String {
+    let depth = depth_m.map(|d| format!("{:.2}", d.max(0.0))).unwrap_or_default();
+    let mut body = format!("{talker}DPT,{depth},");
     let _ = write!(body, "{},", signed(offset_m, 2));
     with_checksum(&body)
 }
@@ -279,6 +286,22 @@ mod tests {
     }
 
     #[test]
+    fn a_lost_bottom_is_an_empty_depth_field() {
+        assert_eq!(dpt("SD", Some(12.345), 0.5), with_checksum("SDDPT,12.35,0.50,"));
+        assert_eq!(dpt("SD", None, 0.5), with_checksum("SDDPT,,0.50,"));
+        assert_eq!(dpt("SD", Some(-0.2), -1.0), with_checksum("SDDPT,0.00,-1.00,"));
+    }
+
+    #[test]
+    fn the_second_of_the_minute_for_ais_time_stamps() {
+        let at = |s: f64| Utc::from_unix_s(s).map(Utc::second);
+        assert_eq!(at(1_748_757_600.0), Some(0));
+        assert_eq!(at(1_748_757_659.99), Some(59));
+        assert_eq!(at(1_748_757_659.996), Some(0), "rounds to the next minute with the time fields");
+        assert_eq!(at(1_748_757_633.4), Some(33));
+    }
+
+    #[test]
     fn directions_never_print_360_and_zero_has_no_sign() {
         assert_eq!(direction_deg(-1e-9, 2), "0.00");
         assert_eq!(direction_deg(359.999f64.to_radians(), 2), "0.00");
@@ -304,7 +327,7 @@ mod tests {
             vbw("VW", -25.7, -25.7),
             mwv("WI", 6.2, 99.0),
             rsa("RC", -0.61),
-            dpt("SD", 9999.99, -99.99),
+            dpt("SD", Some(9999.99), -99.99),
         ];
         for s in all {
             assert!(s.len() + 2 <= 82, "{} characters: {s}", s.len() + 2);

@@ -10,7 +10,9 @@
 //!
 //! `vessel-sim --print-example` prints [`EXAMPLE`], every key with a comment.
 
+use crate::seabed::{SeaBed, Shoal};
 use crate::ship::{FitError, from_planner_ship};
+use crate::traffic::{AisClass, Change, Dimensions, Encounter, Motion, OwnStart, Side, Target};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use usv_navmath::GeoPoint;
@@ -50,6 +52,8 @@ struct File {
     #[serde(default)]
     antenna: AntennaFile,
     depth: Option<DepthFile>,
+    #[serde(default)]
+    targets: Vec<TargetFile>,
     #[serde(default)]
     faults: Vec<FaultFile>,
     #[serde(default)]
@@ -133,13 +137,15 @@ struct NoiseFile {
     wind_speed_kn: f64,
     rudder_deg: f64,
     depth_m: f64,
+    depth_false_echo_m: f64,
+    depth_false_echo_every_min: f64,
 }
 
 impl Default for NoiseFile {
     /// Single-frequency GNSS (1 m, 2 m vertical, slowly wandering: 60 s
     /// correlation; 0.1 kn), a gyro (0.1°, 0.01°/s), a speed log (0.05 kn),
     /// an ultrasonic anemometer (2°, 0.6 kn), a rudder indicator (0.2°), a
-    /// sounder (0.1 m).
+    /// sounder (0.1 m, no false echoes).
     fn default() -> Self {
         NoiseFile {
             gnss_horizontal_m: 1.0,
@@ -153,6 +159,8 @@ impl Default for NoiseFile {
             wind_speed_kn: 0.6,
             rudder_deg: 0.2,
             depth_m: 0.1,
+            depth_false_echo_m: 0.0,
+            depth_false_echo_every_min: 10.0,
         }
     }
 }
@@ -165,12 +173,100 @@ struct AntennaFile {
     up_m: f64,
 }
 
+/// The sounder: the old constant form `{below_transducer_m, offset_m}`, or a
+/// chart `{default_m, transducer_depth_m, offset_m, shoals}`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DepthFile {
-    below_transducer_m: f64,
+    below_transducer_m: Option<f64>,
+    default_m: Option<f64>,
+    transducer_depth_m: Option<f64>,
     #[serde(default)]
     offset_m: f64,
+    #[serde(default)]
+    shoals: Vec<ShoalFile>,
+    transducer_forward_m: Option<f64>,
+    transducer_starboard_m: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShoalFile {
+    lat_deg: f64,
+    lon_deg: f64,
+    radius_m: f64,
+    depth_m: f64,
+    #[serde(default)]
+    slope_m: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TargetFile {
+    mmsi: u32,
+    name: String,
+    call_sign: Option<String>,
+    #[serde(default)]
+    class: ClassName,
+    ship_type: Option<u8>,
+    dimensions: Option<DimensionsFile>,
+    start: Option<TargetStartFile>,
+    encounter: Option<EncounterFile>,
+    #[serde(default)]
+    changes: Vec<TargetChangeFile>,
+    turn_rate_deg_min: Option<f64>,
+    speed_change_kn_min: Option<f64>,
+    silent_from_s: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+enum ClassName {
+    #[default]
+    A,
+    B,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DimensionsFile {
+    to_bow_m: u16,
+    to_stern_m: u16,
+    to_port_m: u8,
+    to_starboard_m: u8,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TargetStartFile {
+    lat_deg: f64,
+    lon_deg: f64,
+    course_deg: f64,
+    speed_kn: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EncounterFile {
+    tcpa_s: f64,
+    cpa_m: f64,
+    cpa_side: Option<SideName>,
+    course_deg: f64,
+    speed_kn: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum SideName {
+    Port,
+    Starboard,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TargetChangeFile {
+    at_s: f64,
+    course_deg: Option<f64>,
+    speed_kn: Option<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -192,6 +288,7 @@ enum FaultKindName {
     FrozenHeading,
     Silent,
     Garbage,
+    BottomLost,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -227,6 +324,8 @@ pub enum SensorGroup {
     Rudder,
     /// Echo sounder: DPT.
     Depth,
+    /// The own ship's AIS receiver: the targets' VDM.
+    Ais,
 }
 
 impl SensorGroup {
@@ -238,6 +337,7 @@ impl SensorGroup {
             SensorGroup::Wind => "wind",
             SensorGroup::Rudder => "rudder",
             SensorGroup::Depth => "depth",
+            SensorGroup::Ais => "ais",
         }
     }
 }
@@ -255,6 +355,8 @@ pub enum FaultKind {
     Silent(SensorGroup),
     /// Lines that are not NMEA or have a bad checksum, `lines_per_s` of them.
     Garbage { lines_per_s: f64 },
+    /// The sounder loses the bottom: DPT goes on with an empty depth field.
+    BottomLost,
 }
 
 /// A fault, active for `at_s ≤ t < at_s + duration_s` (simulation time).
@@ -278,6 +380,7 @@ impl Fault {
             FaultKind::FrozenHeading => "frozen_heading".into(),
             FaultKind::Silent(s) => format!("silent({})", s.name()),
             FaultKind::Garbage { lines_per_s } => format!("garbage({lines_per_s}/s)"),
+            FaultKind::BottomLost => "bottom_lost".into(),
         }
     }
 }
@@ -412,6 +515,55 @@ impl std::fmt::Display for OutputTarget {
     }
 }
 
+/// What lies under the echo sounder.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Bottom {
+    /// A constant depth below the transducer \[m\] (`depth: {below_transducer_m}`).
+    BelowTransducer(f64),
+    /// A chart: the sounder sees the water depth at the transducer less the
+    /// transducer's own depth below the surface \[m\].
+    Chart { sea_bed: SeaBed, transducer_depth_m: f64 },
+}
+
+/// A false echo: at a random moment of every `every_s` window one reading is
+/// `shallower_m` shallower than the bottom (fish, aeration, a thermocline).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FalseEcho {
+    pub shallower_m: f64,
+    pub every_s: f64,
+}
+
+/// The echo sounder (DPT).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sounder {
+    pub bottom: Bottom,
+    /// DPT's offset field \[m\] (+ transducer to waterline, − to keel).
+    pub offset_m: f64,
+    /// Where the chart is read: the transducer forward of and to starboard of the CG \[m\].
+    pub transducer_forward_m: f64,
+    pub transducer_starboard_m: f64,
+    pub false_echo: Option<FalseEcho>,
+}
+
+impl Sounder {
+    /// True depth below the transducer \[m\] with the CG at `cg` on heading
+    /// `heading_rad`; 0 where the chart is shallower than the transducer (aground).
+    pub fn below_transducer_m(&self, cg: &GeoPoint, heading_rad: f64) -> f64 {
+        match &self.bottom {
+            Bottom::BelowTransducer(d) => *d,
+            Bottom::Chart { sea_bed, transducer_depth_m } => {
+                let arm = nalgebra::Vector3::new(self.transducer_forward_m, self.transducer_starboard_m, 0.0);
+                let at = usv_navmath::geodetic::offset_ned(
+                    &usv_navmath::Ellipsoid::WGS84,
+                    cg,
+                    &usv_navmath::frames::lever_arm_ned(heading_rad, &arm),
+                );
+                (sea_bed.water_depth_m(&at) - transducer_depth_m).max(0.0)
+            }
+        }
+    }
+}
+
 /// The scenario in SI units, ready to run.
 #[derive(Debug, Clone)]
 pub struct Scenario {
@@ -427,10 +579,12 @@ pub struct Scenario {
     pub current: Vec<(f64, SetDrift)>,
     /// True wind (FROM, speed) from each time on, the first at 0, times increasing.
     pub wind: Vec<(f64, TrueWind)>,
-    /// Lever arm, noise, sounder depth, seed.
+    /// Lever arm, noise, seed (the sounder's depth is `sounder`'s, not the model's constant).
     pub sensors: SensorConfig,
-    /// DPT's offset field \[m\] (+ transducer to waterline, − to keel).
-    pub depth_offset_m: f64,
+    /// The echo sounder and the sea bed; `None`: no sounder, no DPT.
+    pub sounder: Option<Sounder>,
+    /// Other ships, their starts placed against the own ship's.
+    pub targets: Vec<Target>,
     pub faults: Vec<Fault>,
     pub steering: Steering,
     /// An order older than this \[s\] is held and reported stale.
@@ -660,18 +814,29 @@ fn resolve(f: File, base: &Path, file_name: &str, err: Err<'_>) -> Result<Scenar
     let correlation = sigma("gnss_correlation_s", n.gnss_correlation_s, 86_400.0, "s")?;
     let a = &f.antenna;
     let arm = |key: &str, v: f64| in_closed(err, &format!("antenna.{key}"), v, -500.0, 500.0, "m");
-    let (depth_m, depth_offset_m) = match &f.depth {
-        None => (None, 0.0),
-        Some(d) => (
-            Some(in_closed(err, "depth.below_transducer_m", d.below_transducer_m, 0.0, 10_000.0, "m")?),
-            in_closed(err, "depth.offset_m", d.offset_m, -100.0, 100.0, "m")?,
-        ),
+    let false_echo = if n.depth_false_echo_m == 0.0 {
+        None
+    } else {
+        Some(FalseEcho {
+            shallower_m: sigma("depth_false_echo_m", n.depth_false_echo_m, 1000.0, "m")?,
+            every_s: check(
+                err,
+                "noise.depth_false_echo_every_min",
+                n.depth_false_echo_every_min,
+                n.depth_false_echo_every_min > 0.0 && n.depth_false_echo_every_min <= 1440.0,
+                "(0, 1440] min",
+            )? * 60.0,
+        })
+    };
+    let sounder = match &f.depth {
+        None => None,
+        Some(d) => Some(sounder(err, d, false_echo)?),
     };
     let sensors = SensorConfig {
         antenna_forward_m: arm("forward_m", a.forward_m)?,
         antenna_starboard_m: arm("starboard_m", a.starboard_m)?,
         antenna_up_m: arm("up_m", a.up_m)?,
-        depth_m,
+        depth_m: None,
         noise,
         gnss_position_correlation_s: correlation,
         seed: f.seed,
@@ -697,8 +862,11 @@ fn resolve(f: File, base: &Path, file_name: &str, err: Err<'_>) -> Result<Scenar
                 not_for("jump_m", x.jump_m.is_some())?;
                 not_for("lines_per_s", x.lines_per_s.is_some())?;
                 FaultKind::Silent(x.sensor.ok_or_else(|| {
-                    err(&k("sensor"), "silent needs sensor: gnss, gyro, log, wind, rudder or depth".into())
+                    err(&k("sensor"), "silent needs sensor: gnss, gyro, log, wind, rudder, depth or ais".into())
                 })?)
+            }
+            FaultKindName::BottomLost if f.depth.is_none() => {
+                return Err(err(&k("kind"), "bottom_lost needs a sounder: give depth".into()));
             }
             FaultKindName::Garbage => {
                 not_for("jump_m", x.jump_m.is_some())?;
@@ -708,11 +876,15 @@ fn resolve(f: File, base: &Path, file_name: &str, err: Err<'_>) -> Result<Scenar
                     lines_per_s: check(err, &k("lines_per_s"), r, r > 0.0 && r <= 1000.0, "(0, 1000]")?,
                 }
             }
-            kind @ (FaultKindName::GnssDropout | FaultKindName::FrozenHeading) => {
+            kind @ (FaultKindName::GnssDropout | FaultKindName::FrozenHeading | FaultKindName::BottomLost) => {
                 not_for("jump_m", x.jump_m.is_some())?;
                 not_for("sensor", x.sensor.is_some())?;
                 not_for("lines_per_s", x.lines_per_s.is_some())?;
-                if kind == FaultKindName::GnssDropout { FaultKind::GnssDropout } else { FaultKind::FrozenHeading }
+                match kind {
+                    FaultKindName::GnssDropout => FaultKind::GnssDropout,
+                    FaultKindName::FrozenHeading => FaultKind::FrozenHeading,
+                    _ => FaultKind::BottomLost,
+                }
             }
         };
         faults.push(Fault { at_s, duration_s, kind });
@@ -745,6 +917,28 @@ fn resolve(f: File, base: &Path, file_name: &str, err: Err<'_>) -> Result<Scenar
     let output =
         OutputTarget::parse(f.output.as_deref().unwrap_or(OutputTarget::DEFAULT)).map_err(|e| err("output", e))?;
 
+    let targets = if f.targets.is_empty() {
+        Vec::new()
+    } else {
+        let ground = crate::sim::start_ground_velocity(&ship, &start, &current, &wind)
+            .map_err(|e| err("targets", format!("the own ship's start cannot be computed: {e}")))?;
+        let own = OwnStart {
+            position: start.position,
+            heading_rad: start.heading_rad,
+            ground_north_mps: ground.0,
+            ground_east_mps: ground.1,
+        };
+        let mut targets: Vec<Target> = Vec::with_capacity(f.targets.len());
+        for (i, t) in f.targets.iter().enumerate() {
+            let target = target(err, i, t, &own)?;
+            if targets.iter().any(|o| o.mmsi == target.mmsi) {
+                return Err(err(&format!("targets[{i}].mmsi"), format!("{} is already another target's", target.mmsi)));
+            }
+            targets.push(target);
+        }
+        targets
+    };
+
     Ok(Scenario {
         file: file_name.to_owned(),
         ship,
@@ -753,7 +947,8 @@ fn resolve(f: File, base: &Path, file_name: &str, err: Err<'_>) -> Result<Scenar
         current,
         wind,
         sensors,
-        depth_offset_m,
+        sounder,
+        targets,
         faults,
         steering: f.steering,
         order_timeout_s,
@@ -763,6 +958,206 @@ fn resolve(f: File, base: &Path, file_name: &str, err: Err<'_>) -> Result<Scenar
         seed: f.seed,
         output,
     })
+}
+
+fn sounder(err: Err<'_>, d: &DepthFile, false_echo: Option<FalseEcho>) -> Result<Sounder, ScenarioError> {
+    let offset_m = in_closed(err, "depth.offset_m", d.offset_m, -100.0, 100.0, "m")?;
+    let arm = |key: &str, v: Option<f64>| in_closed(err, &format!("depth.{key}"), v.unwrap_or(0.0), -500.0, 500.0, "m");
+    let transducer_forward_m = arm("transducer_forward_m", d.transducer_forward_m)?;
+    let transducer_starboard_m = arm("transducer_starboard_m", d.transducer_starboard_m)?;
+    let bottom = match (d.below_transducer_m, d.default_m) {
+        (Some(_), Some(_)) => {
+            return Err(err(
+                "depth.default_m",
+                "give below_transducer_m (a constant depth) or default_m (a chart), not both".into(),
+            ));
+        }
+        (None, None) => {
+            return Err(err(
+                "depth.default_m",
+                "give default_m (a chart: water depth, transducer_depth_m, shoals) or below_transducer_m (a constant depth below the transducer)".into(),
+            ));
+        }
+        (Some(b), None) => {
+            let constant_only = |key: &str, given: bool| -> Result<(), ScenarioError> {
+                if given {
+                    Err(err(
+                        &format!("depth.{key}"),
+                        "only with default_m (a chart), not with below_transducer_m".into(),
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
+            constant_only("transducer_depth_m", d.transducer_depth_m.is_some())?;
+            constant_only("shoals", !d.shoals.is_empty())?;
+            Bottom::BelowTransducer(in_closed(err, "depth.below_transducer_m", b, 0.0, 10_000.0, "m")?)
+        }
+        (None, Some(default)) => {
+            let default_m = in_closed(err, "depth.default_m", default, 0.0, 11_000.0, "m")?;
+            let transducer = d.transducer_depth_m.ok_or_else(|| {
+                err("depth.transducer_depth_m", "needed with default_m: the transducer below the surface".into())
+            })?;
+            let transducer_depth_m = in_closed(err, "depth.transducer_depth_m", transducer, 0.0, 50.0, "m")?;
+            let mut shoals = Vec::with_capacity(d.shoals.len());
+            for (i, s) in d.shoals.iter().enumerate() {
+                let k = |n: &str| format!("depth.shoals[{i}].{n}");
+                let lat = in_closed(err, &k("lat_deg"), s.lat_deg, -89.0, 89.0, "degrees")?;
+                let lon = in_closed(err, &k("lon_deg"), s.lon_deg, -180.0, 180.0, "degrees")?;
+                let depth_m = in_closed(err, &k("depth_m"), s.depth_m, 0.0, 11_000.0, "m")?;
+                if depth_m >= default_m {
+                    return Err(err(
+                        &k("depth_m"),
+                        format!("{depth_m} m is not shallower than default_m {default_m} m"),
+                    ));
+                }
+                shoals.push(Shoal {
+                    centre: GeoPoint::from_degrees(lat, lon, 0.0),
+                    radius_m: in_closed(err, &k("radius_m"), s.radius_m, 0.0, 100_000.0, "m")?,
+                    depth_m,
+                    slope_m: in_closed(err, &k("slope_m"), s.slope_m, 0.0, 100_000.0, "m")?,
+                });
+            }
+            Bottom::Chart { sea_bed: SeaBed { default_m, shoals }, transducer_depth_m }
+        }
+    };
+    Ok(Sounder { bottom, offset_m, transducer_forward_m, transducer_starboard_m, false_echo })
+}
+
+/// AIS 6-bit text of at most `max` characters at `key`.
+fn ais_text(err: Err<'_>, key: &str, text: &str, max: usize) -> Result<String, ScenarioError> {
+    if text.chars().count() > max || !crate::ais_out::is_ais_text(text) {
+        return Err(err(
+            key,
+            format!(
+                "{text:?} is not AIS text: at most {max} characters of A-Z, 0-9, space and !\"#$%&'()*+,-./:;<=>?[\\]^_ (upper case, no @)"
+            ),
+        ));
+    }
+    Ok(text.to_owned())
+}
+
+fn target(err: Err<'_>, i: usize, t: &TargetFile, own: &OwnStart) -> Result<Target, ScenarioError> {
+    let k = |n: &str| format!("targets[{i}].{n}");
+    if !(100_000_000..=999_999_999).contains(&t.mmsi) {
+        return Err(err(&k("mmsi"), format!("{} is not a 9-digit MMSI", t.mmsi)));
+    }
+    let name = ais_text(err, &k("name"), &t.name, 20)?;
+    let call_sign = ais_text(err, &k("call_sign"), t.call_sign.as_deref().unwrap_or(""), 7)?;
+    let ship_type = t.ship_type.unwrap_or(70);
+    if ship_type > 99 {
+        return Err(err(&k("ship_type"), format!("{ship_type} is not an ITU-R M.1371 ship type (0–99)")));
+    }
+    let dimensions = match &t.dimensions {
+        None => Dimensions::default(),
+        Some(d) => {
+            let bits = |key: &str, v: u16, max: u16| -> Result<(), ScenarioError> {
+                if v > max {
+                    Err(err(
+                        &k(&format!("dimensions.{key}")),
+                        format!("{v} is outside [0, {max}] m (the message's field)"),
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
+            bits("to_bow_m", d.to_bow_m, 511)?;
+            bits("to_stern_m", d.to_stern_m, 511)?;
+            bits("to_port_m", d.to_port_m.into(), 63)?;
+            bits("to_starboard_m", d.to_starboard_m.into(), 63)?;
+            Dimensions {
+                to_bow_m: d.to_bow_m,
+                to_stern_m: d.to_stern_m,
+                to_port_m: d.to_port_m,
+                to_starboard_m: d.to_starboard_m,
+            }
+        }
+    };
+    let speed = |key: &str, kn: f64| in_closed(err, &k(key), kn, 0.0, 102.0, "kn").map(knots_to_mps);
+    let (start, encounter) = match (&t.start, &t.encounter) {
+        (Some(_), Some(_)) => return Err(err(&k("encounter"), "give start or encounter, not both".into())),
+        (None, None) => {
+            return Err(err(
+                &k("start"),
+                "give start {lat_deg, lon_deg, course_deg, speed_kn} or encounter {tcpa_s, cpa_m, cpa_side, course_deg, speed_kn}".into(),
+            ));
+        }
+        (Some(s), None) => {
+            let lat = in_closed(err, &k("start.lat_deg"), s.lat_deg, -89.0, 89.0, "degrees")?;
+            let lon = in_closed(err, &k("start.lon_deg"), s.lon_deg, -180.0, 180.0, "degrees")?;
+            let course_rad = direction_rad(err, &k("start.course_deg"), s.course_deg)?;
+            let speed_mps = speed("start.speed_kn", s.speed_kn)?;
+            (Motion { position: GeoPoint::from_degrees(lat, lon, 0.0), course_rad, speed_mps }, None)
+        }
+        (None, Some(e)) => {
+            let cpa_m = in_closed(err, &k("encounter.cpa_m"), e.cpa_m, 0.0, 100_000.0, "m")?;
+            let side = match e.cpa_side {
+                Some(SideName::Port) => Some(Side::Port),
+                Some(SideName::Starboard) => Some(Side::Starboard),
+                None if cpa_m == 0.0 => None,
+                None => {
+                    return Err(err(
+                        &k("encounter.cpa_side"),
+                        "needed when cpa_m > 0: port or starboard, the own ship's side the target is on at the CPA"
+                            .into(),
+                    ));
+                }
+            };
+            let encounter = Encounter {
+                tcpa_s: in_closed(err, &k("encounter.tcpa_s"), e.tcpa_s, 0.0, 86_400.0, "s")?,
+                cpa_m,
+                side,
+                course_rad: direction_rad(err, &k("encounter.course_deg"), e.course_deg)?,
+                speed_mps: speed("encounter.speed_kn", e.speed_kn)?,
+            };
+            let start = crate::traffic::place(own, &encounter).map_err(|e| err(&k("encounter"), e.to_string()))?;
+            (start, Some(encounter))
+        }
+    };
+    let mut changes = Vec::with_capacity(t.changes.len());
+    for (j, c) in t.changes.iter().enumerate() {
+        let key = |n: &str| k(&format!("changes[{j}].{n}"));
+        let previous = changes.last().map_or(-1e-9, |c: &Change| c.at_s);
+        let at_s = check(
+            err,
+            &key("at_s"),
+            c.at_s,
+            c.at_s > previous && c.at_s <= 1e7,
+            "(previous change, 1e7] s: changes in time order",
+        )?;
+        if c.course_deg.is_none() && c.speed_kn.is_none() {
+            return Err(err(&key("course_deg"), "a change needs course_deg, speed_kn or both".into()));
+        }
+        let course_rad = c.course_deg.map(|d| direction_rad(err, &key("course_deg"), d)).transpose()?;
+        let speed_mps = c.speed_kn.map(|v| speed(&format!("changes[{j}].speed_kn"), v)).transpose()?;
+        changes.push(Change { at_s, course_rad, speed_mps });
+    }
+    let turn = t.turn_rate_deg_min.unwrap_or(30.0);
+    let turn_rate_radps = in_closed(err, &k("turn_rate_deg_min"), turn, 1.0, 720.0, "°/min")?.to_radians() / 60.0;
+    let accel = t.speed_change_kn_min.unwrap_or(1.0);
+    let speed_change_mps2 =
+        check(err, &k("speed_change_kn_min"), accel, accel > 0.0 && accel <= 600.0, "(0, 600] kn/min")? * KNOT_MPS
+            / 60.0;
+    let silent_from_s = t.silent_from_s.map(|s| in_closed(err, &k("silent_from_s"), s, 0.0, 1e7, "s")).transpose()?;
+    let target = Target {
+        mmsi: t.mmsi,
+        name,
+        call_sign,
+        class: match t.class {
+            ClassName::A => AisClass::A,
+            ClassName::B => AisClass::B,
+        },
+        ship_type,
+        dimensions,
+        start,
+        encounter,
+        changes,
+        turn_rate_radps,
+        speed_change_mps2,
+        silent_from_s,
+    };
+    crate::traffic::Track::new(&target).map_err(|e| err(&k("changes"), format!("the track cannot be sailed: {e}")))?;
+    Ok(target)
 }
 
 fn change_time(err: Err<'_>, key: &str, at_s: f64, previous_s: f64) -> Result<f64, ScenarioError> {
@@ -785,10 +1180,16 @@ mod tests {
     fn the_example_parses_with_every_key() {
         let s = Scenario::from_yaml(EXAMPLE, Path::new("example.yaml")).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(s.ship.name, "MSS Mariner");
-        assert_eq!(s.faults.len(), 6);
+        assert_eq!(s.faults.len(), 7);
         assert_eq!(s.current.len(), 2);
         assert_eq!(s.wind.len(), 2);
-        assert!(s.sensors.depth_m.is_some());
+        assert!(
+            s.sounder
+                .as_ref()
+                .is_some_and(|d| matches!(&d.bottom, Bottom::Chart { sea_bed, .. } if sea_bed.shoals.len() == 1))
+        );
+        assert_eq!(s.targets.len(), 2);
+        assert!(s.targets.iter().any(|t| t.encounter.is_some()) && s.targets.iter().any(|t| t.class == AisClass::B));
         assert_eq!(s.output, OutputTarget { host: "127.0.0.1".into(), port: 10110 });
     }
 
@@ -814,7 +1215,9 @@ mod tests {
 
     #[test]
     fn errors_name_the_file_and_the_key() {
-        let base = "ship: mariner\nstart: {lat_deg: 46, lon_deg: 31}\n";
+        let base = "ship: mariner\nstart: {lat_deg: 46, lon_deg: 31, speed_kn: 0}\n";
+        let start = "{lat_deg: 46.01, lon_deg: 31.01, course_deg: 90, speed_kn: 10}";
+        let enc = "{tcpa_s: 600, cpa_m: 500, cpa_side: port, course_deg: 90, speed_kn: 10}";
         let cases = [
             ("shipp: mariner\n", "shipp"),
             ("ship: titanic\nstart: {lat_deg: 46, lon_deg: 31}\n", "ship"),
@@ -847,6 +1250,108 @@ mod tests {
             ("ship: mariner\n", "start.lat_deg"),
             ("ship_file: nowhere.yaml\nship: mariner\n", "ship"),
             ("ship_file: nowhere.yaml\ndraught_m: 9\n", "ship_file"),
+            // The sounder and the chart.
+            (&format!("{base}depth: {{offset_m: 1}}\n"), "depth.default_m"),
+            (&format!("{base}depth: {{below_transducer_m: 20, default_m: 30}}\n"), "depth.default_m"),
+            (&format!("{base}depth: {{default_m: 30}}\n"), "depth.transducer_depth_m"),
+            (&format!("{base}depth: {{below_transducer_m: 20, transducer_depth_m: 5}}\n"), "depth.transducer_depth_m"),
+            (
+                &format!(
+                    "{base}depth: {{default_m: 30, transducer_depth_m: 5, shoals: [{{lat_deg: 46, lon_deg: 31, radius_m: 100, depth_m: 35}}]}}\n"
+                ),
+                "depth.shoals[0].depth_m",
+            ),
+            (
+                &format!(
+                    "{base}depth: {{default_m: 30, transducer_depth_m: 5, shoals: [{{lat_deg: 46, lon_deg: 31, radius_m: -1, depth_m: 5}}]}}\n"
+                ),
+                "depth.shoals[0].radius_m",
+            ),
+            (&format!("{base}noise: {{depth_false_echo_m: -0.5}}\n"), "noise.depth_false_echo_m"),
+            (
+                &format!("{base}noise: {{depth_false_echo_m: 0.5, depth_false_echo_every_min: 0}}\n"),
+                "noise.depth_false_echo_every_min",
+            ),
+            (&format!("{base}faults: [{{at_s: 1, duration_s: 2, kind: bottom_lost}}]\n"), "faults[0].kind"),
+            // Targets.
+            (&format!("{base}targets: [{{mmsi: 27210000, name: A, start: {start}}}]\n"), "targets[0].mmsi"),
+            (&format!("{base}targets: [{{mmsi: 2721000001, name: A, start: {start}}}]\n"), "targets[0].mmsi"),
+            (&format!("{base}targets: [{{mmsi: 272100001, name: Dnipro, start: {start}}}]\n"), "targets[0].name"),
+            (
+                &format!("{base}targets: [{{mmsi: 272100001, name: 'A VERY LONG NAME OF A SHIP', start: {start}}}]\n"),
+                "targets[0].name",
+            ),
+            (
+                &format!("{base}targets: [{{mmsi: 272100001, name: A, call_sign: TOOLONG1, start: {start}}}]\n"),
+                "targets[0].call_sign",
+            ),
+            (&format!("{base}targets: [{{mmsi: 272100001, name: A, class: C, start: {start}}}]\n"), "targets[0].class"),
+            (
+                &format!("{base}targets: [{{mmsi: 272100001, name: A, ship_type: 120, start: {start}}}]\n"),
+                "targets[0].ship_type",
+            ),
+            (
+                &format!(
+                    "{base}targets: [{{mmsi: 272100001, name: A, start: {start}, dimensions: {{to_bow_m: 600, to_stern_m: 1, to_port_m: 1, to_starboard_m: 1}}}}]\n"
+                ),
+                "targets[0].dimensions.to_bow_m",
+            ),
+            (
+                &format!(
+                    "{base}targets: [{{mmsi: 272100001, name: A, start: {start}, dimensions: {{to_bow_m: 6, to_stern_m: 1, to_port_m: 64, to_starboard_m: 1}}}}]\n"
+                ),
+                "targets[0].dimensions.to_port_m",
+            ),
+            (&format!("{base}targets: [{{mmsi: 272100001, name: A}}]\n"), "targets[0].start"),
+            (
+                &format!("{base}targets: [{{mmsi: 272100001, name: A, start: {start}, encounter: {enc}}}]\n"),
+                "targets[0].encounter",
+            ),
+            (
+                &format!(
+                    "{base}targets: [{{mmsi: 272100001, name: A, encounter: {{tcpa_s: 600, cpa_m: 500, course_deg: 90, speed_kn: 10}}}}]\n"
+                ),
+                "targets[0].encounter.cpa_side",
+            ),
+            (
+                &format!(
+                    "{base}targets: [{{mmsi: 272100001, name: A, encounter: {{tcpa_s: 600, cpa_m: 500, cpa_side: aft, course_deg: 90, speed_kn: 10}}}}]\n"
+                ),
+                "targets[0].encounter.cpa_side",
+            ),
+            // The own ship starts at 0 kn on 000: a target stopped too has no relative motion.
+            (
+                &format!(
+                    "{base}targets: [{{mmsi: 272100001, name: A, encounter: {{tcpa_s: 600, cpa_m: 500, cpa_side: port, course_deg: 90, speed_kn: 0}}}}]\n"
+                ),
+                "targets[0].encounter",
+            ),
+            (
+                &format!("{base}targets: [{{mmsi: 272100001, name: A, start: {start}, changes: [{{at_s: 10}}]}}]\n"),
+                "targets[0].changes[0].course_deg",
+            ),
+            (
+                &format!(
+                    "{base}targets: [{{mmsi: 272100001, name: A, start: {start}, changes: [{{at_s: 10, speed_kn: 5}}, {{at_s: 10, speed_kn: 6}}]}}]\n"
+                ),
+                "targets[0].changes[1].at_s",
+            ),
+            (
+                &format!("{base}targets: [{{mmsi: 272100001, name: A, start: {start}, turn_rate_deg_min: 0}}]\n"),
+                "targets[0].turn_rate_deg_min",
+            ),
+            (
+                &format!("{base}targets: [{{mmsi: 272100001, name: A, start: {start}, silent_from_s: -1}}]\n"),
+                "targets[0].silent_from_s",
+            ),
+            (
+                &format!(
+                    "{base}targets: [{{mmsi: 272100001, name: A, start: {start}}}, {{mmsi: 272100001, name: B, start: {start}}}]\n"
+                ),
+                "targets[1].mmsi",
+            ),
+            (&format!("{base}targets: [{{mmsi: 272100001, name: A, start: {start}, colour: red}}]\n"), "targets[0]"),
+            (&format!("{base}faults: [{{at_s: 1, duration_s: 2, kind: silent, sensor: radar}}]\n"), "faults[0].sensor"),
         ];
         for (text, key) in cases {
             let e = load(text).err().unwrap_or_else(|| panic!("accepted: {text}"));
@@ -854,6 +1359,44 @@ mod tests {
             assert!(e.key.starts_with(key), "{text}: key {:?}, expected {key}: {e}", e.key);
             assert!(e.to_string().starts_with("/tmp/test-scenario.yaml: "), "{e}");
         }
+    }
+
+    #[test]
+    fn a_target_resolves_to_si_and_the_old_depth_form_still_works() {
+        let text = "ship: mariner\nstart: {lat_deg: 46.3, lon_deg: 30.9, heading_deg: 0, speed_kn: 12}\n\
+                    depth: {below_transducer_m: 18.5, offset_m: -1.5}\n\
+                    targets: [{mmsi: 272100001, name: 'SEA FOX', call_sign: SF12, class: B, ship_type: 37,\n\
+                    dimensions: {to_bow_m: 8, to_stern_m: 4, to_port_m: 2, to_starboard_m: 3},\n\
+                    start: {lat_deg: 46.31, lon_deg: 30.91, course_deg: 45, speed_kn: 6},\n\
+                    changes: [{at_s: 60, course_deg: 90}, {at_s: 120, speed_kn: 8}], turn_rate_deg_min: 60,\n\
+                    speed_change_kn_min: 2, silent_from_s: 600},\n\
+                    {mmsi: 272100002, name: X, encounter: {tcpa_s: 600, cpa_m: 0, course_deg: 270, speed_kn: 10}}]\n";
+        let s = load(text).unwrap_or_else(|e| panic!("{e}"));
+        let d = s.sounder.unwrap_or_else(|| panic!("a sounder"));
+        assert_eq!((d.bottom, d.offset_m, d.false_echo), (Bottom::BelowTransducer(18.5), -1.5, None));
+        let t = &s.targets[0];
+        assert_eq!(
+            (t.mmsi, t.name.as_str(), t.call_sign.as_str(), t.class, t.ship_type),
+            (272_100_001, "SEA FOX", "SF12", AisClass::B, 37)
+        );
+        assert_eq!(t.dimensions, Dimensions { to_bow_m: 8, to_stern_m: 4, to_port_m: 2, to_starboard_m: 3 });
+        assert!(
+            (t.start.course_rad.to_degrees() - 45.0).abs() < 1e-12
+                && (t.start.speed_mps - 6.0 * KNOT_MPS).abs() < 1e-12
+        );
+        assert!((t.turn_rate_radps.to_degrees() - 1.0).abs() < 1e-12, "60°/min = 1°/s");
+        assert!((t.speed_change_mps2 - 2.0 * KNOT_MPS / 60.0).abs() < 1e-15);
+        assert_eq!(t.changes.len(), 2);
+        assert_eq!(t.changes[1].speed_mps, Some(8.0 * KNOT_MPS));
+        assert_eq!(t.silent_from_s, Some(600.0));
+        // Defaults: class A, cargo, no call sign, no dimensions, 30°/min, 1 kn/min; a collision course needs no side.
+        let x = &s.targets[1];
+        assert_eq!(
+            (x.class, x.ship_type, x.call_sign.as_str(), x.dimensions),
+            (AisClass::A, 70, "", Dimensions::default())
+        );
+        assert!((x.turn_rate_radps.to_degrees() * 60.0 - 30.0).abs() < 1e-12);
+        assert_eq!(x.encounter.map(|e| (e.cpa_m, e.side)), Some((0.0, None)));
     }
 
     #[test]

@@ -18,11 +18,28 @@
 //!
 //! Orders are applied at the start of the step in which they arrive and held
 //! over it; the steering gear (servo rate limit) is the model's.
+//!
+//! AIS targets ([`crate::traffic`]) report on schedules of their own, at
+//! the moments their transponders would (not on a rate grid); their `!AIVDM`
+//! lines (talker AI, the own ship's AIS receiver) are sent in time order
+//! with the sentences, after the sentences of an epoch at the same moment.
+//! The target's state in a report is its state at that moment, and its time
+//! stamp the UTC second then. Each target alternates channels A and B per
+//! transmission; the first target reports at 0 s, the next 0.3 s later and so
+//! on (0.3 s·(index mod 10)), so that a crowd does not report in one burst.
+//!
+//! The sounder reads the scenario's sea bed under the transducer at each
+//! epoch ([`crate::scenario::Sounder`]); `bottom_lost` sends DPT with an
+//! empty depth; a false echo replaces the first DPT reading at or after a
+//! random moment of each window with one `shallower_m` shallower.
 
+use crate::ais_out;
 use crate::nmea_out::{self as nmea, FixQuality, Utc};
 use crate::scenario::{Fault, FaultKind, Scenario, SensorGroup, Steering};
 use crate::steering::{Autopilot, HeadingTarget, OrderGate, OrderState, valid_heading_order, valid_rudder_order};
+use crate::traffic::{AisClass, STATIC_INTERVAL_S, Target, TargetState, Track};
 use nalgebra::Vector3;
+use nmea_0183_rs::ais::transmit::AisChannel;
 use std::sync::Arc;
 use usv_msgs::usv::{HeadingOrder, RudderOrder};
 use usv_navmath::geodetic::offset_ned;
@@ -96,6 +113,7 @@ impl Sentence {
             SensorGroup::Wind => "WI",
             SensorGroup::Rudder => "RC",
             SensorGroup::Depth => "SD",
+            SensorGroup::Ais => "AI",
         }
     }
 
@@ -114,7 +132,7 @@ impl Sentence {
             Sentence::Mwv => r.mwv,
             Sentence::Rsa => r.rsa,
             // No sounder, no DPT.
-            Sentence::Dpt if s.sensors.depth_m.is_none() => 0.0,
+            Sentence::Dpt if s.sounder.is_none() => 0.0,
             Sentence::Dpt => r.dpt,
         }
     }
@@ -151,6 +169,19 @@ pub struct SimStatus {
     pub finished: bool,
 }
 
+/// One AIS transmission of a target, with the truth it reported.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AisReport {
+    pub mmsi: u32,
+    /// ITU-R M.1371 message id: 1, 5, 18 or 24.
+    pub message_type: u8,
+    /// The target then (its state at the moment of the transmission).
+    pub state: TargetState,
+    /// The `!AIVDM` sentences of this transmission (also in `SimOutputs::lines`;
+    /// empty when the AIS receiver is silenced by a fault).
+    pub lines: Vec<String>,
+}
+
 /// One step's output.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimOutputs {
@@ -158,6 +189,8 @@ pub struct SimOutputs {
     pub lines: Vec<String>,
     /// The ship at `now_s` (or at the scenario's end).
     pub truth: VesselState,
+    /// The AIS transmissions of this step, in time order.
+    pub ais: Vec<AisReport>,
     pub status: SimStatus,
 }
 
@@ -170,6 +203,61 @@ pub enum SimError {
     Step(#[from] StepError),
     #[error("start UTC {0} s is not a time NMEA can write (1970…9999)")]
     Epoch(f64),
+    #[error("AIS target {mmsi}: {reason}")]
+    Target { mmsi: u32, reason: String },
+}
+
+/// The own ship's velocity over ground at the start \[m/s\] (north, east):
+/// through the water, plus the current and the leeway at t = 0 — what an
+/// encounter is placed against.
+pub fn start_ground_velocity(
+    ship: &ShipParams,
+    start: &vessel_sim_model::InitialState,
+    current: &[(f64, SetDrift)],
+    wind: &[(f64, TrueWind)],
+) -> Result<(f64, f64), ParamError> {
+    let env = Environment { current: current_of(current), wind: wind_of(wind) };
+    let s = *Vessel::new(ship.clone(), *start, env)?.state();
+    Ok((s.ground_north_mps, s.ground_east_mps))
+}
+
+/// A target's transponder: its track, what is due next, its channel.
+#[derive(Debug, Clone)]
+struct Transponder {
+    target: Target,
+    track: Track,
+    next_position_s: f64,
+    next_static_s: f64,
+    channel: AisChannel,
+}
+
+impl Transponder {
+    fn next_due_s(&self) -> f64 {
+        self.next_position_s.min(self.next_static_s)
+    }
+
+    /// This transmission's channel; the next goes on the other.
+    fn take_channel(&mut self) -> AisChannel {
+        let c = self.channel;
+        self.channel = if c == AisChannel::A { AisChannel::B } else { AisChannel::A };
+        c
+    }
+}
+
+/// The state of the false echoes: when the next one is due.
+#[derive(Debug, Clone)]
+struct FalseEchoes {
+    shallower_m: f64,
+    every_s: f64,
+    next_s: f64,
+    rng: SplitMix64,
+}
+
+impl FalseEchoes {
+    /// The random moment of window `k` (from k·every to (k + 1)·every).
+    fn schedule(&mut self, window: f64) {
+        self.next_s = (window + self.rng.next_f64()) * self.every_s;
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -211,6 +299,10 @@ pub struct Simulator {
     /// The rudder order the gear is given \[rad\].
     rudder_order_rad: f64,
     lines: u64,
+    transponders: Vec<Transponder>,
+    /// The AIS receiver's sequential message id of multi-sentence messages (0–9).
+    ais_sequence: u8,
+    false_echoes: Option<FalseEchoes>,
 }
 
 fn current_of(list: &[(f64, SetDrift)]) -> Current {
@@ -266,6 +358,30 @@ impl Simulator {
             .collect();
         let timeout = scenario.order_timeout_s;
         let autopilot = Autopilot::new(scenario.autopilot);
+        let mut transponders = Vec::with_capacity(scenario.targets.len());
+        for (i, target) in scenario.targets.iter().enumerate() {
+            let track =
+                Track::new(target).map_err(|e| SimError::Target { mmsi: target.mmsi, reason: e.to_string() })?;
+            let first_s = 0.3 * (i % 10) as f64;
+            transponders.push(Transponder {
+                target: target.clone(),
+                track,
+                next_position_s: first_s,
+                next_static_s: first_s,
+                channel: AisChannel::A,
+            });
+        }
+        // Stream 200 of the seed: apart from the sensor channels and the faults'.
+        let false_echoes = scenario.sounder.as_ref().and_then(|s| s.false_echo).map(|f| {
+            let mut e = FalseEchoes {
+                shallower_m: f.shallower_m,
+                every_s: f.every_s,
+                next_s: 0.0,
+                rng: SplitMix64::derive(scenario.seed, 200),
+            };
+            e.schedule(0.0);
+            e
+        });
         Ok(Simulator {
             vessel,
             sensors,
@@ -277,6 +393,9 @@ impl Simulator {
             autopilot,
             rudder_order_rad: scenario.start.rudder_rad,
             lines: 0,
+            transponders,
+            ais_sequence: 0,
+            false_echoes,
             scenario,
         })
     }
@@ -308,10 +427,20 @@ impl Simulator {
         let now = if now_s.is_finite() { now_s.min(end) } else { t0 };
         self.take_orders(inputs, now.max(t0));
         let mut lines = Vec::new();
+        let mut ais = Vec::new();
         if now >= t0 {
             for s in &mut self.schedules {
                 if s.due_s() < now - MAX_CATCH_UP_S {
                     s.next_k = ((now - MAX_CATCH_UP_S) * s.rate_hz).ceil().max(0.0) as u64;
+                }
+            }
+            for x in &mut self.transponders {
+                // Reports more than the catch-up behind are skipped, not sent in a burst.
+                while x.next_position_s < now - MAX_CATCH_UP_S {
+                    x.next_position_s = x.track.next_report_s(x.next_position_s);
+                }
+                while x.next_static_s < now - MAX_CATCH_UP_S {
+                    x.next_static_s += STATIC_INTERVAL_S;
                 }
             }
             if now > t0 {
@@ -319,19 +448,27 @@ impl Simulator {
             }
             loop {
                 let due = self.schedules.iter().map(Schedule::due_s).fold(f64::INFINITY, f64::min);
-                if due > now + SAME_TIME_S {
+                let due_ais = self.transponders.iter().map(Transponder::next_due_s).fold(f64::INFINITY, f64::min);
+                if due.min(due_ais) > now + SAME_TIME_S {
                     break;
+                }
+                if due_ais + SAME_TIME_S < due {
+                    self.emit_ais(due_ais, &mut lines, &mut ais)?;
+                    continue;
                 }
                 let te = due.clamp(self.vessel.state().time_s, now);
                 self.advance_to(te)?;
-                let reading = self.sensors.read(self.vessel.state());
+                let state = *self.vessel.state();
+                let depth =
+                    self.scenario.sounder.as_ref().map(|s| s.below_transducer_m(&state.position, state.heading_rad));
+                let reading = self.sensors.read_at_depth(&state, depth);
                 self.emit_epoch(te, &reading, &mut lines);
             }
             self.advance_to(now)?;
             self.garbage(t0, now, &mut lines);
         }
         self.lines += lines.len() as u64;
-        Ok(SimOutputs { lines, truth: *self.vessel.state(), status: self.status(now.max(t0)) })
+        Ok(SimOutputs { lines, truth: *self.vessel.state(), ais, status: self.status(now.max(t0)) })
     }
 
     /// Status at simulation time `now_s` (for /diagnostics between steps).
@@ -434,6 +571,20 @@ impl Simulator {
         };
         let heading = frozen.unwrap_or(r.heading_rad);
         let rate = if frozen.is_some() { 0.0 } else { r.rate_of_turn_radps };
+        let bottom_lost = active.iter().any(|f| f.kind == FaultKind::BottomLost);
+        let offset_m = self.scenario.sounder.as_ref().map_or(0.0, |s| s.offset_m);
+        let dpt_due = self.schedules.iter().any(|s| s.sentence == Sentence::Dpt && s.due_s() <= te + SAME_TIME_S);
+        let mut depth = r.depth_m;
+        if dpt_due
+            && let Some(e) = &mut self.false_echoes
+            && te >= e.next_s
+        {
+            depth = depth.map(|d| (d - e.shallower_m).max(0.0));
+            // One per window: the next in the window after this one's.
+            let window = (e.next_s / e.every_s).floor() + 1.0;
+            e.schedule(window.max((te / e.every_s).floor()));
+        }
+        let depth = if bottom_lost { None } else { depth };
         let sigma = self.scenario.sensors.noise;
         for s in &mut self.schedules {
             if s.due_s() > te + SAME_TIME_S {
@@ -462,9 +613,55 @@ impl Simulator {
                 Sentence::Vbw => nmea::vbw(talker, r.water_speed_longitudinal_mps, r.water_speed_transverse_mps),
                 Sentence::Mwv => nmea::mwv(talker, r.apparent_wind_angle_rad, r.apparent_wind_speed_mps),
                 Sentence::Rsa => nmea::rsa(talker, r.rudder_angle_rad),
-                Sentence::Dpt => nmea::dpt(talker, r.depth_m.unwrap_or(0.0), self.scenario.depth_offset_m),
+                Sentence::Dpt => nmea::dpt(talker, depth, offset_m),
             });
         }
+    }
+
+    /// The AIS transmissions due at `t_s`: each target's position report,
+    /// then its static data.
+    fn emit_ais(&mut self, t_s: f64, lines: &mut Vec<String>, reports: &mut Vec<AisReport>) -> Result<(), SimError> {
+        let utc = Utc::from_unix_s(self.epoch.unix_s() + t_s).unwrap_or(self.epoch);
+        let receiver_off =
+            self.faults.iter().any(|f| f.fault.kind == FaultKind::Silent(SensorGroup::Ais) && f.fault.active(t_s));
+        for x in &mut self.transponders {
+            let position_due = x.next_position_s <= t_s + SAME_TIME_S;
+            let static_due = x.next_static_s <= t_s + SAME_TIME_S;
+            if !(position_due || static_due) {
+                continue;
+            }
+            if x.target.silent_from_s.is_some_and(|s| t_s >= s) {
+                // The transponder is off for good.
+                (x.next_position_s, x.next_static_s) = (f64::INFINITY, f64::INFINITY);
+                continue;
+            }
+            let mmsi = x.target.mmsi;
+            let fail = |reason: String| SimError::Target { mmsi, reason };
+            let state = x.track.at(t_s).map_err(|e| fail(e.to_string()))?;
+            let mut messages = Vec::new();
+            if position_due {
+                let message_type = if x.target.class == AisClass::A { 1 } else { 18 };
+                messages.push((message_type, ais_out::position_report(&x.target, &state, utc.second())));
+                x.next_position_s = x.track.next_report_s(t_s);
+            }
+            if static_due {
+                let message_type = if x.target.class == AisClass::A { 5 } else { 24 };
+                messages.extend(ais_out::static_reports(&x.target).into_iter().map(|m| (message_type, m)));
+                x.next_static_s = t_s + STATIC_INTERVAL_S;
+            }
+            for (message_type, message) in messages {
+                let channel = x.take_channel();
+                let sentences = ais_out::sentences(message.as_ref(), channel, self.ais_sequence)
+                    .map_err(|e| fail(e.to_string()))?;
+                if sentences.len() > 1 {
+                    self.ais_sequence = (self.ais_sequence + 1) % 10;
+                }
+                let sentences = if receiver_off { Vec::new() } else { sentences };
+                lines.extend(sentences.iter().cloned());
+                reports.push(AisReport { mmsi, message_type, state, lines: sentences });
+            }
+        }
+        Ok(())
     }
 
     /// Garbage lines of the active garbage faults over (t0, t1]: by time t a

@@ -19,3 +19,9 @@ planner:
     braking:
       manoeuvre: { from: slow_ahead, to: half_astern }
       stop_short_of_last_wp_m: 0.0
+    # The plan check: the constructed 200 m channel around the Table 3 route
+    # with the pier by the last leg (nodes/planner/engine/tests/data; not a
+    # chart), 10 m from the ship's side to its edges.
+    fairway_file: ../../../../nodes/planner/engine/tests/data/chornomorsk_fairway.geojson
+    d_min_m: 10.0
+    under_keel_clearance_m: 0.5

@@ -9,7 +9,7 @@ sensor_bridge:
       gyro_error_rad: 0.0
       rot_max_age_s: 1.0
     vessel:
-      draught_m: 8.5
+      draught_m: 10.0
     depth:
       transducer_depth_m: 7.9
     health:
