@@ -27,7 +27,7 @@
 #   once a second of real time while the ship sails, and its summary at the end.
 # --topics: record only these topics (names as in the topic table), not all.
 # --shore-exec: shore-post commands for the operator after engaging (e.g.
-#   "wait-alert cpa/272000001 active; proposal 272000001 starboard").
+#   "wait-alert cpa/272000001 active; retry 30 proposal 272000001 starboard").
 # --domain: ROS_DOMAIN_ID (default $ROS_DOMAIN_ID or 42); the NMEA port is
 #   derived from it, so scenarios on different domains can run side by side.
 #

@@ -409,8 +409,7 @@ fn the_gyro_goes_silent() {
 fn chornomorsk_approach_of_seed_001_table_3() {
     let run = sail("chornomorsk", "chornomorsk", 0.0);
     run.engaged_at();
-    // The plan passed the plan check against the constructed channel, and
-    // the hull kept d_min from its edges and from the pier all the way.
+    // The plan passed the plan check against the constructed channel.
     run.assert_no_alert(&[
         "cross_track",
         "position_lost",
@@ -418,7 +417,6 @@ fn chornomorsk_approach_of_seed_001_table_3() {
         "log_lost",
         "track_control",
         "plan_refused",
-        "swept_path",
         "shallow_water",
         "depth_trend",
         "position_integrity",
@@ -439,6 +437,19 @@ fn chornomorsk_approach_of_seed_001_table_3() {
         after.iter().all(|m| m.1 == "heading" && m.3.starts_with("end of track") && m.0 > end_announced + 30.0),
         "left track control other than at the end: {after:?}"
     );
+    // The hull kept d_min from the channel's edges and from the pier all
+    // along the plan. Past the end of the track the ship holds her course at
+    // speed (this stack gives no propulsion orders: the planned stop at the
+    // berth is not sailed) and runs out of the constructed channel, which
+    // ends 60 m past WP 3: the swept path may then rightly warn.
+    let end_of_track = after.first().map_or(f64::INFINITY, |m| m.0);
+    let early: Vec<_> = run
+        .alerts_of("swept_path")
+        .into_iter()
+        .filter(|a| a["raised_s"].as_f64().unwrap_or(0.0) < end_of_track)
+        .map(|a| a["text"].clone())
+        .collect();
+    assert!(early.is_empty(), "swept path warnings on the plan (end of track at {end_of_track:.0} s): {early:?}");
     // The plan ends (stale) only after its passage time of 861 s.
     for a in run.alerts_of("stale_plan") {
         assert!(a["raised_s"].as_f64().unwrap_or(0.0) > 850.0, "stale plan during the approach: {a}");
@@ -453,7 +464,10 @@ const T_MIN_S: f64 = 360.0;
 
 #[test]
 fn a_crossing_target_is_alarmed_before_the_limit_and_the_proposal_opens_the_cpa() {
-    let script = format!("timeout 600; wait-alert cpa/{CROSSER} active; proposal {CROSSER} starboard");
+    // The alert list and the traffic picture come by different paths (the
+    // alarm via the deviation alarm's list): the picture that shows the
+    // target dangerous may come a moment after the alert, hence the retry.
+    let script = format!("timeout 600; wait-alert cpa/{CROSSER} active; retry 30 proposal {CROSSER} starboard");
     let run = sail_with("crossing-target", "sea-trial", 0.0, &["--shore-exec", &script]);
     run.engaged_at();
     run.assert_no_alert(&["position_lost", "heading_lost", "log_lost", "track_control", "dead_reckoning"]);

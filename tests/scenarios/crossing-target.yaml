@@ -10,7 +10,7 @@
 # away; the shore post's operator steers the starboard proposal
 # (tests/scenarios.rs gives run-scenario.sh the script). Run it alone with:
 #   launch-scripts/run-scenario.sh tests/scenarios/crossing-target.yaml OUTDIR --params-dir tests/scenarios/params/sea-trial \
-#     --shore-exec "timeout 600; wait-alert cpa/273110001 active; proposal 273110001 starboard"
+#     --shore-exec "timeout 600; wait-alert cpa/273110001 active; retry 30 proposal 273110001 starboard"
 ship_file: ../../nodes/planner/engine/ships/example_container_2100teu.yaml
 draught_m: 10.0
 route_file: routes/sea-trial.csv

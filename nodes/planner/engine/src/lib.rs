@@ -14,6 +14,7 @@
 //! json   = export::plan_to_json(&plan)         // `planner plan --out`
 //! svg    = svg::plan_svg(&plan, &route, &SvgOptions::default())
 //! report = turn::turn_report(a_omega_deg_s, t1_s, t2_s, turn_deg, speed_kn)?   // `planner turn`
+//! found  = identify::identify(&record, &IdentifySettings::default())?          // `planner identify`
 //! ```
 //!
 //! Units: SI and radians everywhere inside and in every Rust type; degrees,
@@ -24,6 +25,7 @@
 pub mod csv;
 pub mod export;
 pub mod geometry;
+pub mod identify;
 pub mod plan;
 pub mod plan_check;
 pub mod route;

@@ -3,7 +3,9 @@
 //!   planner [--params-file FILE] ...            ROS 2 node: plan/route in, plan/trajectory out
 //!   planner plan --route FILE --ship FILE [--draught M] [--fairway FILE] --out plan.json [--svg plan.svg]
 //!   planner turn --a-omega DEG_S --t1 S --t2 S --turn DEG --speed-kn KN
+//!   planner identify --bag DIR [--ship FILE --draught M] [--out ship.yaml]
 
+mod identify;
 mod node;
 mod params;
 
@@ -26,6 +28,10 @@ enum Command {
     Plan(PlanArgs),
     /// The two-phase turn of seed 003 for one ship and turn.
     Turn(TurnArgs),
+    /// Identify the ship's turning model (seed 003 aω, T1, T2; Nomoto K, T)
+    /// and the IMO MSC.137(76) figures from a recorded bag; with --out,
+    /// write the turning table of the ship file for the draught recorded at.
+    Identify(identify::IdentifyArgs),
 }
 
 #[derive(ClapArgs)]
@@ -90,6 +96,7 @@ fn main() {
     match cli.command {
         Some(Command::Plan(a)) => exit_with(plan_offline(a)),
         Some(Command::Turn(a)) => exit_with(turn(a)),
+        Some(Command::Identify(a)) => exit_with(identify::run(&a).map(|text| print!("{text}"))),
         None => usv_node::main_of(node::NODE_NAME, || node::run(&cli.common)),
     }
 }
