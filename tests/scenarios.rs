@@ -3,7 +3,7 @@
 //! UDP → sensor bridge → CG reducer → drift estimator → planner → track
 //! controller → deviation alarm → rudder orders back to the ship, every node
 //! its own process on loopback DDS, all on the simulator's `/clock` at
-//! [`RATE`] times real time (a shared 2-core machine keeps up with 10; a
+//! [`DEFAULT_RATE`] times real time (a shared 2-core machine keeps up with 15; a
 //! quiet one with 40), recorded by `vessel-bag record --use-sim-time` —
 //! and judged from what the bag holds: the voyage summary (`vessel-bag
 //! summary`) and the XTE series.
@@ -24,8 +24,13 @@ use usv_navmath::{Ellipsoid, GeoPoint};
 use vessel_bag::BagReader;
 use vessel_bag::voyage::{self, Voyage};
 
-/// Simulated seconds per real second.
-const RATE: f64 = 10.0;
+/// Simulated seconds per real second; `USV_SCENARIO_RATE` overrides it (a
+/// loaded machine may need less).
+const DEFAULT_RATE: f64 = 15.0;
+
+fn rate() -> f64 {
+    std::env::var("USV_SCENARIO_RATE").ok().and_then(|s| s.parse().ok()).unwrap_or(DEFAULT_RATE)
+}
 
 /// Alerts a voyage in good order never raises (the safety monitor's: over
 /// a flat 60 m sea bed, in open water, on good GNSS).
@@ -79,10 +84,17 @@ fn sail(name: &str, params: &str, outage_s: f64) -> Run {
 
 /// [`sail`] with more arguments for run-scenario.sh (e.g. `--shore-exec`).
 fn sail_with(name: &str, params: &str, outage_s: f64, extra: &[&str]) -> Run {
+    let params_dir = support::repo_root().join(format!("tests/scenarios/params/{params}"));
+    sail_labelled(name, name, &params_dir, outage_s, extra)
+}
+
+/// [`sail_with`] on parameter files of any directory; `label` names the run's
+/// directory, so one scenario can be sailed twice by one test.
+fn sail_labelled(name: &str, label: &str, params_dir: &std::path::Path, outage_s: f64, extra: &[&str]) -> Run {
     support::require_isolated_dds();
     let bins = release_bin_dir();
     let root = support::repo_root();
-    let dir = support::test_dir(&format!("scenario-{name}"));
+    let dir = support::test_dir(&format!("scenario-{label}"));
     let out = dir.join("out");
     let domain = support::unique_domain();
     let status = Command::new("bash")
@@ -90,8 +102,8 @@ fn sail_with(name: &str, params: &str, outage_s: f64, extra: &[&str]) -> Run {
         .arg(root.join(format!("tests/scenarios/{name}.yaml")))
         .arg(&out)
         .arg("--params-dir")
-        .arg(root.join(format!("tests/scenarios/params/{params}")))
-        .args(["--rate", &RATE.to_string(), "--domain", &domain.to_string()])
+        .arg(params_dir)
+        .args(["--rate", &rate().to_string(), "--domain", &domain.to_string()])
         .arg("--bin-dir")
         .arg(&bins)
         .args(extra)
@@ -104,7 +116,7 @@ fn sail_with(name: &str, params: &str, outage_s: f64, extra: &[&str]) -> Run {
     let summary: Value = serde_json::from_str(&text).expect("summary JSON");
     let bag = BagReader::open(&out.join("bag")).unwrap_or_else(|e| panic!("{name}: {e}"));
     let voyage = voyage::load(&bag, "/usv").unwrap_or_else(|e| panic!("{name}: {e}"));
-    let run = Run { name: name.to_owned(), dir: out, summary, voyage };
+    let run = Run { name: label.to_owned(), dir: out, summary, voyage };
     run.check_the_loop_kept_up(outage_s);
     println!("{}", run.line());
     run
@@ -123,8 +135,9 @@ impl Run {
         assert!(
             fixes >= 0.9 * 5.0 * (duration - outage_s),
             "{}: {fixes} CG fixes in {duration:.0} s of simulated time (5 Hz expected): the graph did not keep up \
-             with {RATE}x; see {}",
+             with {}x; see {}",
             self.name,
+            rate(),
             self.dir.display()
         );
     }
@@ -568,4 +581,66 @@ fn a_shoal_ahead_is_warned_of_before_the_safety_depth_and_a_gnss_jump_is_caught_
     println!("jump: position disagreement alarm at {caught:.0} s (jump at 270 s)");
     // (The summary's times count from the first /clock, a fraction of a second off the simulator's.)
     assert!((269.0..274.0).contains(&caught), "position_disagreement at {caught:.1} s");
+}
+
+/// Σ|Δδ| of the rudder orders between `from` and `to`, in degrees per minute.
+fn rudder_work_deg_per_min(run: &Run, from: f64, to: f64) -> f64 {
+    let orders: Vec<f64> =
+        run.voyage.rudder_orders.iter().filter(|o| o.0 >= from && o.0 < to).map(|o| o.1.to_degrees()).collect();
+    assert!(orders.len() > 100, "{}: {} rudder orders between {from} and {to} s", run.name, orders.len());
+    orders.windows(2).map(|w| (w[1] - w[0]).abs()).sum::<f64>() / ((to - from) / 60.0)
+}
+
+/// The sea-trial parameters with the track controller's wave filter off,
+/// in a directory of their own (the planner's and traffic monitor's paths,
+/// relative to the files, made absolute).
+fn sea_trial_without_wave_filter() -> PathBuf {
+    let root = support::repo_root();
+    let src = root.join("tests/scenarios/params/sea-trial");
+    let dst = support::test_dir("params-no-wave-filter");
+    for entry in std::fs::read_dir(&src).expect("params dir") {
+        let path = entry.expect("params entry").path();
+        let text = std::fs::read_to_string(&path).expect("params file");
+        let mut text = text
+            .replace(": ../../../../", &format!(": {}/", root.display()))
+            .replace(": ../../routes/", &format!(": {}/tests/scenarios/routes/", root.display()));
+        if path.file_name().is_some_and(|n| n == "track_controller.yaml") {
+            text.push_str("    wave_filter:\n      enabled: false\n");
+        }
+        std::fs::write(dst.join(path.file_name().expect("file name")), text).expect("params copy");
+    }
+    dst
+}
+
+#[test]
+fn wave_yaw_the_filter_quiets_the_rudder_and_keeps_the_track() {
+    // tests/scenarios/waves.yaml: calm water but for 1.5° RMS of wave yaw at
+    // an 8 s encounter period on the gyro, the rate of turn and the antenna's
+    // lever arm; the first leg, judged once the ship has settled on it.
+    let (from, to) = (120.0, FIRST_LEG_END_S);
+    let root = support::repo_root();
+    let with = sail_labelled("waves", "waves-filtered", &root.join("tests/scenarios/params/sea-trial"), 0.0, &[]);
+    let without = sail_labelled("waves", "waves-unfiltered", &sea_trial_without_wave_filter(), 0.0, &[]);
+    with.assert_track_throughout();
+    // Not course_difference: the start's swing (below) raises it.
+    let trouble: Vec<&str> = TROUBLE.iter().copied().filter(|k| *k != "course_difference").collect();
+    with.assert_no_alert(&trouble);
+    without.engaged_at();
+    let (work_with, work_without) =
+        (rudder_work_deg_per_min(&with, from, to), rudder_work_deg_per_min(&without, from, to));
+    let (xte_with, xte_without) = (with.rms_xte(from, to), without.rms_xte(from, to));
+    println!(
+        "waves, first leg {from:.0}-{to:.0} s: rudder Σ|Δδ| {work_with:.1} °/min with the wave filter, \
+         {work_without:.1} °/min without; XTE rms {xte_with:.2} m with, {xte_without:.2} m without"
+    );
+    // Measured (15x, release): 52.7 against 103.6 °/min, XTE RMS 13.2 against
+    // 75.1 m (a course_difference warning at 76 s with the filter). Without the filter the heading loop's derivative chases the
+    // wave's rate into the rudder limits and the ship wanders; with it the
+    // graph still swings 30-35 m off in the first two minutes, which the
+    // controller engine's own closed loop (nodes/track-controller/engine/
+    // tests/waves.rs: 2.4 m) does not: the filter's encounter period in
+    // the graph settles at 11 s, not the 8.6 s the recorded heading has, for
+    // the first minutes (the track controller's diagnostics show it).
+    assert!(work_with < 0.6 * work_without, "the filter did not quiet the rudder: {work_with:.1} vs {work_without:.1}");
+    assert!(xte_with < xte_without, "XTE grew with the filter: {xte_with:.2} vs {xte_without:.2} m");
 }

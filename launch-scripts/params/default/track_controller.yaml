@@ -19,3 +19,21 @@ track_controller:
     arc_control: feedback
     dead_reckoning_limit_s: 120.0
     on_heading_lost: hold_last
+    # Wave filtering of the heading (engine README, "Wave filter"): the heading
+    # loop steers on the low-frequency heading and rate of an observer (the
+    # Nomoto model above with the rudder lag below, a wave model, a rudder
+    # bias and a gain error), whose encounter frequency is learnt online within
+    # [min, max]_frequency_radps. In calm water it changes the track by
+    # centimetres and quiets the rudder; off, the rudder chases the wave yaw.
+    wave_filter:
+      enabled: true
+      min_frequency_radps: 0.3      # 21 s encounter period; must stay above the heading loop (0.06)
+      max_frequency_radps: 1.5      # 4.2 s
+      initial_frequency_radps: 0.6  # 10.5 s, until the sea is learnt (within a minute or two)
+      damping: 0.1                  # λ of the wave model (Fossen's typical value)
+      adaptation_time_s: 120.0      # forgetting time of the frequency and wave-amplitude estimates
+      rudder_lag_ratio: 0.1667      # the ship's T2 / T (6.0 of 36.1 s at 15.9 kn; both scale with 1/U)
+      model_noise_radps2: 0.00003   # unmodelled yaw acceleration σ (white, per √s): trust in the Nomoto model
+      rudder_bias_noise_radps: 0.0017  # how fast the rudder bias may wander (random walk σ per √s)
+      heading_noise_rad: 0.0035     # gyro heading noise (0.2°)
+      rate_noise_radps: 0.00087     # rate-of-turn noise (0.05°/s)

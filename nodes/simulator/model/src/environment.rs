@@ -1,4 +1,5 @@
-//! Environment: current and wind as functions of time and position.
+//! Environment: current and wind as functions of time and position, and
+//! the wave-frequency yaw of the sea ([`crate::waves`]).
 //!
 //! Sign conventions:
 //! - a current's **set** is the direction it flows TOWARDS, clockwise from
@@ -13,6 +14,7 @@
 //! scale). A closure that returns non-finite numbers makes the step fail
 //! with [`crate::StepError::NonFiniteEnvironment`].
 
+use crate::waves::WaveYaw;
 use std::fmt;
 use std::sync::Arc;
 use usv_navmath::GeoPoint;
@@ -156,11 +158,14 @@ impl fmt::Debug for Wind {
     }
 }
 
-/// Current and wind together.
+/// Current, wind and waves together.
 #[derive(Debug, Clone, Default)]
 pub struct Environment {
     pub current: Current,
     pub wind: Wind,
+    /// Wave-induced yaw added to what the instruments see (superposition:
+    /// it does not drive the ship's low-frequency motion); `None`: calm.
+    pub waves: Option<WaveYaw>,
 }
 
 #[cfg(test)]

@@ -12,7 +12,10 @@
 //!   [`ShipParams::from_turning_rows`].
 //! - [`servo`]: steering gear with hard-over and rate limit (exact in closed form).
 //! - [`environment`]: current and wind as constants, steps in time, or fields
-//!   of time and position.
+//!   of time and position; waves.
+//! - [`waves`]: wave-induced (first-order) yaw with Fossen's second-order
+//!   wave spectrum, seen by the instruments on top of the low-frequency
+//!   motion (superposition).
 //! - [`vessel`]: the integrator (RK4, ≤ 0.1 s sub-steps) and the CG position
 //!   on the WGS 84 ellipsoid through `usv-navmath`.
 //! - [`sensors`]: GNSS antenna (lever arm, COG/SOG with r × arm), gyro, log,
@@ -38,6 +41,7 @@ pub mod sensors;
 pub mod servo;
 pub mod ship;
 pub mod vessel;
+pub mod waves;
 
 pub use environment::{Current, Environment, SetDrift, TrueWind, Wind};
 pub use manoeuvres::{ImoCriterion, ManoeuvreError, ManoeuvreOptions, TurningCircle, ZigZag, turning_circle, zigzag};
@@ -45,6 +49,7 @@ pub use sensors::{GnssReading, NoiseSigmas, SensorConfig, SensorReadings, Sensor
 pub use servo::RudderParams;
 pub use ship::{LeewayParams, NomotoParams, ShipParams, SteadyTurn, SurgeParams, TurnSpeedLoss, TurningRow};
 pub use vessel::{InitialState, Inputs, Vessel, VesselState};
+pub use waves::{WaveYaw, WaveYawSpec};
 
 /// A parameter (of the ship, the start, the sensors or a manoeuvre) is out of range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

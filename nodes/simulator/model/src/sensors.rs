@@ -4,7 +4,9 @@
 //!   forward/starboard/up of the CG), moved on the ellipsoid by
 //!   [`usv_navmath::geodetic::offset_ned`]; velocity = CG ground velocity +
 //!   r × arm; course and speed over ground from the (noisy) velocity.
-//! - Gyro: true heading, rate of turn.
+//! - Gyro: true heading, rate of turn — of the hull, i.e. with the wave
+//!   yaw ([`crate::waves`]) on top of the low-frequency motion; so does the
+//!   GNSS antenna's lever arm (position and r × arm).
 //! - Log (NMEA VBW style): speed through the water, longitudinal (+ ahead)
 //!   and transverse (+ to starboard).
 //! - Anemometer: apparent wind, FROM angle relative to the bow in `[0, 2π)`
@@ -185,16 +187,18 @@ pub struct SensorReadings {
 }
 
 /// The antenna position for the CG state `state` and body lever arm `lever_body`:
-/// CG + R(ψ)·arm on the WGS 84 ellipsoid.
+/// CG + R(ψ)·arm on the WGS 84 ellipsoid, ψ the hull's total heading (with
+/// the wave yaw).
 pub fn antenna_position(state: &VesselState, lever_body: &Vector3<f64>) -> GeoPoint {
-    offset_ned(&Ellipsoid::WGS84, &state.position, &lever_arm_ned(state.heading_rad, lever_body))
+    offset_ned(&Ellipsoid::WGS84, &state.position, &lever_arm_ned(state.total_heading_rad(), lever_body))
 }
 
 /// The antenna's velocity over the ground \[m/s\] (north, east): the CG's plus
-/// r × R(ψ)·arm (rotation about the down axis: (−r·ρE, r·ρN)).
+/// r × R(ψ)·arm (rotation about the down axis: (−r·ρE, r·ρN)), ψ and r the
+/// hull's total heading and rate (with the wave yaw).
 pub fn antenna_velocity_ne(state: &VesselState, lever_body: &Vector3<f64>) -> (f64, f64) {
-    let rho = lever_arm_ned(state.heading_rad, lever_body);
-    let r = state.yaw_rate_radps;
+    let rho = lever_arm_ned(state.total_heading_rad(), lever_body);
+    let r = state.total_yaw_rate_radps();
     (state.ground_north_mps - r * rho.y, state.ground_east_mps + r * rho.x)
 }
 
@@ -246,7 +250,7 @@ impl Sensors {
 
         let error = self.gnss_position_error(state.time_s, white);
         let lever = self.config.lever_arm_body();
-        let lever_ned = lever_arm_ned(state.heading_rad, &lever);
+        let lever_ned = lever_arm_ned(state.total_heading_rad(), &lever);
         let noisy = lever_ned + Vector3::new(error[0], error[1], -error[2]);
         let position = offset_ned(&Ellipsoid::WGS84, &state.position, &noisy);
         let (vn, ve) = antenna_velocity_ne(state, &lever);
@@ -255,8 +259,8 @@ impl Sensors {
         SensorReadings {
             time_s: state.time_s,
             gnss: GnssReading { position, velocity_north_mps: vn, velocity_east_mps: ve, cog_rad: cog, sog_mps: sog },
-            heading_rad: wrap_2pi(state.heading_rad + d_heading),
-            rate_of_turn_radps: state.yaw_rate_radps + d_rot,
+            heading_rad: wrap_2pi(state.total_heading_rad() + d_heading),
+            rate_of_turn_radps: state.total_yaw_rate_radps() + d_rot,
             water_speed_longitudinal_mps: state.surge_mps + d_long,
             water_speed_transverse_mps: state.sway_mps + d_trans,
             apparent_wind_angle_rad: wrap_2pi(state.apparent_wind_angle_rad + d_wa),

@@ -23,6 +23,11 @@
 //! ([`VesselState::apparent_wind_angle_rad`]) is relative to the full ground
 //! velocity of the CG.
 //!
+//! Waves ([`crate::waves`]) add a wave-frequency yaw to the reported state
+//! ([`VesselState::wave_yaw_rad`]) that the instruments see; by the usual
+//! superposition it does not enter the integration above (no wave-frequency
+//! sway or surge either: the CG track is the low-frequency motion).
+//!
 //! Inputs are never trusted: a NaN or infinite rudder order, or a speed order
 //! that is not a finite number ≥ 0, is ignored (the previous order holds) and
 //! counted in [`Vessel::rejected_orders`]; a rudder order beyond hard over is
@@ -132,9 +137,26 @@ pub struct VesselState {
     pub apparent_wind_angle_rad: f64,
     /// Apparent wind speed \[m/s\].
     pub apparent_wind_speed_mps: f64,
+    /// Wave-frequency yaw ψ_w \[rad\] and its rate \[rad/s\] ([`crate::waves`]),
+    /// on top of `heading_rad` and `yaw_rate_radps`, which are the
+    /// low-frequency motion only; 0 in calm water.
+    pub wave_yaw_rad: f64,
+    pub wave_yaw_rate_radps: f64,
 }
 
 impl VesselState {
+    /// The heading the hull has, low-frequency plus wave yaw \[rad\],
+    /// `[0, 2π)`: what a gyro sees.
+    pub fn total_heading_rad(&self) -> f64 {
+        wrap_2pi(self.heading_rad + self.wave_yaw_rad)
+    }
+
+    /// The rate of turn the hull has, low-frequency plus wave yaw rate \[rad/s\]:
+    /// what a rate-of-turn indicator sees.
+    pub fn total_yaw_rate_radps(&self) -> f64 {
+        self.yaw_rate_radps + self.wave_yaw_rate_radps
+    }
+
     /// CG course over the ground \[rad\], `[0, 2π)` (0 when not moving).
     pub fn course_over_ground_rad(&self) -> f64 {
         course_speed_from_ne(self.ground_north_mps, self.ground_east_mps).0
@@ -368,6 +390,8 @@ impl Vessel {
         let (air_n, air_e) = w.north_east();
         let (toward, apparent) = course_speed_from_ne(air_n - ground_n, air_e - ground_e);
         let apparent_angle = if apparent > 0.0 { wrap_2pi(toward + std::f64::consts::PI - core.psi) } else { 0.0 };
+        let (wave_yaw_rad, wave_yaw_rate_radps) =
+            self.environment.waves.as_ref().map_or((0.0, 0.0), |w| w.at(core.time_s));
         Some(VesselState {
             time_s: core.time_s,
             position: core.position,
@@ -389,6 +413,8 @@ impl Vessel {
             wind: w,
             apparent_wind_angle_rad: apparent_angle,
             apparent_wind_speed_mps: apparent,
+            wave_yaw_rad,
+            wave_yaw_rate_radps,
         })
     }
 }
@@ -415,5 +441,7 @@ fn blank_state() -> VesselState {
         wind: TrueWind::default(),
         apparent_wind_angle_rad: 0.0,
         apparent_wind_speed_mps: 0.0,
+        wave_yaw_rad: 0.0,
+        wave_yaw_rate_radps: 0.0,
     }
 }

@@ -46,7 +46,8 @@ fn sensors(config: SensorConfig) -> Sensors {
 fn straight_run_in_constant_current_is_the_velocity_triangle() {
     let heading = 30f64.to_radians();
     let (set, drift) = (120f64.to_radians(), 1.3);
-    let env = Environment { current: Current::Constant { set_rad: set, drift_mps: drift }, wind: Wind::None };
+    let env =
+        Environment { current: Current::Constant { set_rad: set, drift_mps: drift }, wind: Wind::None, waves: None };
     let ship = ShipParams::mariner();
     let u = ship.reference_speed_mps;
     let mut v = vessel(ship, heading, env);
@@ -79,7 +80,8 @@ fn current_step_and_field_take_effect_when_and_where_given() {
         before: SetDrift { set_rad: 0.0, drift_mps: 0.0 },
         after: SetDrift { set_rad: FRAC_PI_2, drift_mps: 2.0 },
     };
-    let mut v = vessel(ShipParams::mariner(), 0.0, Environment { current: step_current, wind: Wind::None });
+    let mut v =
+        vessel(ShipParams::mariner(), 0.0, Environment { current: step_current, wind: Wind::None, waves: None });
     let s = step(&mut v, &Inputs::rudder(0.0), 4.0);
     assert_eq!(s.current_east_mps, 0.0);
     let s = step(&mut v, &Inputs::rudder(0.0), 1.0);
@@ -88,7 +90,7 @@ fn current_step_and_field_take_effect_when_and_where_given() {
     let lon_edge = 30.705f64.to_radians();
     let field =
         Current::Field(Arc::new(move |_t, p: &GeoPoint| if p.lon_rad > lon_edge { (-1.0, 0.0) } else { (0.0, 0.0) }));
-    let mut v = vessel(ShipParams::mariner(), FRAC_PI_2, Environment { current: field, wind: Wind::None });
+    let mut v = vessel(ShipParams::mariner(), FRAC_PI_2, Environment { current: field, wind: Wind::None, waves: None });
     let mut entered = None;
     for i in 0..1000 {
         let s = step(&mut v, &Inputs::rudder(0.0), 0.1);
@@ -109,7 +111,8 @@ fn wind_from_port_sets_to_starboard_by_matusevich() {
     let kw = ship.leeway.coefficient_rad;
     let w = 12.0;
     // Heading north, true wind from the west (port beam).
-    let env = Environment { current: Current::None, wind: Wind::Constant { from_rad: 1.5 * PI, speed_mps: w } };
+    let env =
+        Environment { current: Current::None, wind: Wind::Constant { from_rad: 1.5 * PI, speed_mps: w }, waves: None };
     let mut v = vessel(ship.clone(), 0.0, env);
     let s = step(&mut v, &Inputs::rudder(0.0), 0.1);
     // Apparent wind: air (0, +W) minus ship (U, 0) → from the port bow; α = Kw·Va·W/U².
@@ -121,7 +124,8 @@ fn wind_from_port_sets_to_starboard_by_matusevich() {
     // Apparent wind angle on the port bow (between 270° and 360°).
     assert!(s.apparent_wind_angle_rad > 1.5 * PI && s.apparent_wind_angle_rad < TAU);
     // From starboard: the other way.
-    let env = Environment { current: Current::None, wind: Wind::Constant { from_rad: FRAC_PI_2, speed_mps: w } };
+    let env =
+        Environment { current: Current::None, wind: Wind::Constant { from_rad: FRAC_PI_2, speed_mps: w }, waves: None };
     let mut v = vessel(ship, 0.0, env);
     let s = step(&mut v, &Inputs::rudder(0.0), 0.1);
     assert!(s.leeway_rad < 0.0 && s.sway_mps < 0.0);
@@ -133,7 +137,8 @@ fn wind_from_port_sets_to_starboard_by_matusevich() {
 fn head_wind_apparent_speed_adds_and_gives_no_leeway() {
     let ship = ShipParams::mariner();
     let u = ship.reference_speed_mps;
-    let env = Environment { current: Current::None, wind: Wind::Constant { from_rad: 0.0, speed_mps: 5.0 } };
+    let env =
+        Environment { current: Current::None, wind: Wind::Constant { from_rad: 0.0, speed_mps: 5.0 }, waves: None };
     let mut v = vessel(ship, 0.0, env);
     let s = step(&mut v, &Inputs::rudder(0.0), 0.1);
     assert!((s.apparent_wind_speed_mps - (u + 5.0)).abs() < 1e-12);
@@ -205,6 +210,7 @@ fn noise_free_readings_are_exact() {
     let env = Environment {
         current: Current::Constant { set_rad: 2.0, drift_mps: 0.7 },
         wind: Wind::Constant { from_rad: 4.0, speed_mps: 9.0 },
+        waves: None,
     };
     let mut v = vessel(ShipParams::mariner(), 1.0, env);
     let mut sens = sensors(SensorConfig { depth_m: Some(25.0), seed: 3, ..SensorConfig::default() });
@@ -232,7 +238,7 @@ fn a_sea_bed_of_the_callers_moves_only_the_sounder() {
     // same noise sample), and every other instrument reads the same.
     let config =
         SensorConfig { depth_m: Some(25.0), noise: NoiseSigmas::typical(), seed: 11, ..SensorConfig::default() };
-    let env = Environment { current: Current::None, wind: Wind::None };
+    let env = Environment { current: Current::None, wind: Wind::None, waves: None };
     let mut v = vessel(ShipParams::mariner(), 1.0, env);
     let s = step(&mut v, &Inputs::rudder(0.1), 5.0);
     let (mut a, mut b) = (sensors(config), sensors(config));
@@ -276,7 +282,8 @@ fn noise_has_the_configured_sigma_and_is_reproducible() {
     };
     let config =
         SensorConfig { antenna_forward_m: 20.0, depth_m: Some(40.0), noise, seed: 2024, ..SensorConfig::default() };
-    let env = Environment { current: Current::None, wind: Wind::Constant { from_rad: 0.5, speed_mps: 10.0 } };
+    let env =
+        Environment { current: Current::None, wind: Wind::Constant { from_rad: 0.5, speed_mps: 10.0 }, waves: None };
     let mut v = vessel(ShipParams::mariner(), 1.2, env);
     let s = step(&mut v, &Inputs::rudder(0.1), 1.0);
     let exact = sensors(SensorConfig { noise: NoiseSigmas::NONE, ..config }).read(&s);
@@ -412,7 +419,7 @@ fn a_non_finite_environment_refuses_the_step() {
         let speed = if f.load(std::sync::atomic::Ordering::Relaxed) { f64::NAN } else { 5.0 };
         TrueWind { from_rad: 1.0, speed_mps: speed }
     }));
-    let mut v = vessel(ShipParams::mariner(), 0.0, Environment { current: Current::None, wind });
+    let mut v = vessel(ShipParams::mariner(), 0.0, Environment { current: Current::None, wind, waves: None });
     let _ = step(&mut v, &Inputs::rudder(0.0), 1.0);
     let before = *v.state();
     flag.store(true, std::sync::atomic::Ordering::Relaxed);
@@ -428,6 +435,7 @@ fn long_steps_equal_many_short_ones_and_runs_are_deterministic() {
     let env = || Environment {
         current: Current::Constant { set_rad: 1.0, drift_mps: 0.5 },
         wind: Wind::Constant { from_rad: 3.0, speed_mps: 15.0 },
+        waves: None,
     };
     let mut a = vessel(ShipParams::mariner(), 0.0, env());
     let mut b = vessel(ShipParams::mariner(), 0.0, env());

@@ -42,6 +42,15 @@ wind:
   changes:
     - { at_s: 900, from_deg: 60.0, speed_kn: 30.0 }
 
+# Optional: wave-induced (first-order) yaw, seen by the gyro (HDT), the rate
+# of turn (ROT, its rate), the built-in autopilot and the GNSS antenna's lever
+# arm; it does not move the CG (the track is the low-frequency motion, no
+# wave sway). Fossen's second-order wave spectrum, peak at 2*pi/period_s:
+# yaw_rms_deg is the RMS of the yaw (the significant amplitude is twice it),
+# period_s the peak ENCOUNTER period, damping its relative damping (default
+# 0.1). Seeded by `seed`. Default: no waves.
+waves: { yaw_rms_deg: 1.0, period_s: 8.0, damping: 0.1 }
+
 # Instrument noise, one standard deviation (0 = exact). The defaults:
 noise:
   gnss_horizontal_m: 1.0     # per axis

@@ -17,7 +17,8 @@ use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use usv_navmath::GeoPoint;
 use usv_navmath::units::{KNOT_MPS, knots_to_mps};
-use vessel_sim_model::{InitialState, NoiseSigmas, SensorConfig, SetDrift, ShipParams, TrueWind};
+use vessel_sim_model::rng::SplitMix64;
+use vessel_sim_model::{InitialState, NoiseSigmas, SensorConfig, SetDrift, ShipParams, TrueWind, WaveYawSpec};
 
 /// The annotated example scenario (`vessel-sim --print-example`).
 pub const EXAMPLE: &str = include_str!("example.yaml");
@@ -47,6 +48,7 @@ struct File {
     start_utc: Option<String>,
     current: Option<CurrentFile>,
     wind: Option<WindFile>,
+    waves: Option<WavesFile>,
     #[serde(default)]
     noise: NoiseFile,
     #[serde(default)]
@@ -120,6 +122,21 @@ struct WindChange {
     at_s: f64,
     from_deg: f64,
     speed_kn: f64,
+}
+
+/// Wave-induced yaw: RMS of the yaw (not the significant amplitude, which
+/// is twice it), the peak encounter period, the spectrum's damping λ.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WavesFile {
+    yaw_rms_deg: f64,
+    period_s: f64,
+    #[serde(default = "default_wave_damping")]
+    damping: f64,
+}
+
+fn default_wave_damping() -> f64 {
+    0.1
 }
 
 /// Noise σ in the file's units; the defaults are ordinary ship's equipment.
@@ -579,6 +596,9 @@ pub struct Scenario {
     pub current: Vec<(f64, SetDrift)>,
     /// True wind (FROM, speed) from each time on, the first at 0, times increasing.
     pub wind: Vec<(f64, TrueWind)>,
+    /// Wave-induced yaw seen by the gyro, the rate-of-turn indicator, the
+    /// built-in autopilot and the GNSS antenna's lever arm; `None`: calm.
+    pub waves: Option<WaveYawSpec>,
     /// Lever arm, noise, seed (the sounder's depth is `sounder`'s, not the model's constant).
     pub sensors: SensorConfig,
     /// The echo sounder and the sea bed; `None`: no sounder, no DPT.
@@ -797,6 +817,17 @@ fn resolve(f: File, base: &Path, file_name: &str, err: Err<'_>) -> Result<Scenar
         }
     };
 
+    let waves = match &f.waves {
+        None => None,
+        Some(w) => Some(WaveYawSpec {
+            rms_rad: in_closed(err, "waves.yaw_rms_deg", w.yaw_rms_deg, 0.0, 20.0, "°")?.to_radians(),
+            peak_period_s: in_closed(err, "waves.period_s", w.period_s, 2.0, 60.0, "s")?,
+            damping: in_closed(err, "waves.damping", w.damping, 0.02, 0.5, "")?,
+            // Stream 300 of the seed: apart from the sensors', the faults' and the echoes'.
+            seed: SplitMix64::derive(f.seed, 300).next_u64(),
+        }),
+    };
+
     let n = &f.noise;
     let sigma = |key: &str, v: f64, hi: f64, unit: &str| in_closed(err, &format!("noise.{key}"), v, 0.0, hi, unit);
     let noise = NoiseSigmas {
@@ -946,6 +977,7 @@ fn resolve(f: File, base: &Path, file_name: &str, err: Err<'_>) -> Result<Scenar
         start_utc_unix_s,
         current,
         wind,
+        waves,
         sensors,
         sounder,
         targets,
@@ -1191,6 +1223,8 @@ mod tests {
         assert_eq!(s.targets.len(), 2);
         assert!(s.targets.iter().any(|t| t.encounter.is_some()) && s.targets.iter().any(|t| t.class == AisClass::B));
         assert_eq!(s.output, OutputTarget { host: "127.0.0.1".into(), port: 10110 });
+        let w = s.waves.expect("waves");
+        assert!((w.rms_rad.to_degrees() - 1.0).abs() < 1e-12 && w.peak_period_s == 8.0 && w.damping == 0.1);
     }
 
     #[test]
@@ -1211,6 +1245,10 @@ mod tests {
         let calm = Scenario::load(&dir.join("calm.yaml")).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(calm.current[0].1.drift_mps, 0.0);
         assert_eq!(calm.wind[0].1.speed_mps, 0.0);
+        assert!(calm.waves.is_none(), "no waves unless asked for");
+        let waves = Scenario::load(&repo().join("tests/scenarios/waves.yaml")).unwrap_or_else(|e| panic!("{e}"));
+        let w = waves.waves.expect("waves");
+        assert!((w.rms_rad.to_degrees() - 1.5).abs() < 1e-12 && w.peak_period_s == 8.0);
     }
 
     #[test]
@@ -1222,6 +1260,10 @@ mod tests {
             ("shipp: mariner\n", "shipp"),
             ("ship: titanic\nstart: {lat_deg: 46, lon_deg: 31}\n", "ship"),
             (&format!("{base}current: {{set_deg: 400, drift_kn: 1}}\n"), "current.set_deg"),
+            (&format!("{base}waves: {{yaw_rms_deg: 1, period_s: 1}}\n"), "waves.period_s"),
+            (&format!("{base}waves: {{yaw_rms_deg: -1, period_s: 8}}\n"), "waves.yaw_rms_deg"),
+            (&format!("{base}waves: {{yaw_rms_deg: 1, period_s: 8, damping: 0}}\n"), "waves.damping"),
+            (&format!("{base}waves: {{yaw_amplitude_deg: 1, period_s: 8}}\n"), "waves"),
             (
                 &format!(
                     "{base}wind: {{from_deg: 10, speed_kn: 5, changes: [{{at_s: 5, from_deg: 1, speed_kn: -1}}]}}\n"

@@ -47,7 +47,7 @@ use usv_navmath::{Ellipsoid, GeoPoint};
 use vessel_sim_model::rng::SplitMix64;
 use vessel_sim_model::{
     Current, Environment, Inputs, ParamError, SensorReadings, Sensors, SetDrift, ShipParams, StepError, TrueWind,
-    Vessel, VesselState, Wind,
+    Vessel, VesselState, WaveYaw, Wind,
 };
 
 /// Sentence epochs further behind than this \[s\] are skipped.
@@ -216,7 +216,8 @@ pub fn start_ground_velocity(
     current: &[(f64, SetDrift)],
     wind: &[(f64, TrueWind)],
 ) -> Result<(f64, f64), ParamError> {
-    let env = Environment { current: current_of(current), wind: wind_of(wind) };
+    // Waves do not move the CG (superposition), so they play no part here.
+    let env = Environment { current: current_of(current), wind: wind_of(wind), waves: None };
     let s = *Vessel::new(ship.clone(), *start, env)?.state();
     Ok((s.ground_north_mps, s.ground_east_mps))
 }
@@ -336,7 +337,8 @@ impl Simulator {
     /// `start_utc_unix_s` (the scenario's `start_utc`, or the caller's clock).
     pub fn new(scenario: Scenario, start_utc_unix_s: f64) -> Result<Simulator, SimError> {
         let epoch = Utc::from_unix_s(start_utc_unix_s).ok_or(SimError::Epoch(start_utc_unix_s))?;
-        let env = Environment { current: current_of(&scenario.current), wind: wind_of(&scenario.wind) };
+        let waves = scenario.waves.map(WaveYaw::new).transpose()?;
+        let env = Environment { current: current_of(&scenario.current), wind: wind_of(&scenario.wind), waves };
         let vessel = Vessel::new(scenario.ship.clone(), scenario.start, env)?;
         let sensors = Sensors::new(scenario.sensors)?;
         let schedules = Sentence::ALL

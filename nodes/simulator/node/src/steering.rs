@@ -21,7 +21,8 @@
 //! derivative's reference and a feed-forward r_d/K; δ is limited to the
 //! order's `rudder_limit_rad` and hard over; the integral stops while the
 //! rudder is saturated (anti-windup). The autopilot reads the true heading
-//! and rate of turn (its own gyro, not the noisy one on the NMEA output).
+//! and rate of turn of the hull (its own gyro, not the noisy one on the NMEA
+//! output), wave yaw included: it has no wave filter, as a simple pilot has not.
 
 use crate::scenario::AutopilotParams;
 use usv_navmath::angle::ssa;
@@ -161,9 +162,9 @@ impl Autopilot {
     pub fn rudder(&mut self, target: &HeadingTarget, state: &VesselState, ship: &ShipParams, dt_s: f64) -> f64 {
         let (kp, kd, ki) = self.gains(ship, state.surge_mps);
         let k = ship.nomoto.k_per_s * ship.speed_ratio(state.surge_mps);
-        let e = ssa(target.heading_rad - state.heading_rad);
+        let e = ssa(target.heading_rad - state.total_heading_rad());
         let unlimited = kp * e
-            + kd * (target.rate_of_turn_radps - state.yaw_rate_radps)
+            + kd * (target.rate_of_turn_radps - state.total_yaw_rate_radps())
             + ki * self.integral_rad_s
             + target.rate_of_turn_radps / k;
         let limit = target.rudder_limit_rad;

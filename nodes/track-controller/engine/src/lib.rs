@@ -38,8 +38,16 @@
 //!
 //! # Heading loop
 //!
+//! The heading and rate of turn it steers on come through the wave filter
+//! ([`wave_filter`], `wave_filter.enabled`): an observer with the Nomoto
+//! model and a wave oscillator whose encounter frequency is learnt online,
+//! so that the rudder does not chase the wave-frequency yaw (seed 004).
+//! It runs in every mode whenever the heading is valid, so it has converged
+//! when the heading loop takes over; heading holds and orders start from
+//! its low-frequency heading, not from the yaw of the moment.
+//!
 //! A PID on heading tuned from the first-order Nomoto model
-//! ([`Params::heading_gains`]), derivative on the measured rate of turn,
+//! ([`Params::heading_gains`]), derivative on the (filtered) rate of turn,
 //! anti-windup, then the rudder order's angle and rate limits. The PID is
 //! aligned to the rudder in force whenever it takes over (from manual, from an
 //! arc), so a change of mode never makes the rudder order jump; the rate limit
@@ -62,8 +70,10 @@
 
 pub mod params;
 pub mod steering;
+pub mod wave_filter;
 
 pub use params::{ArcControl, HeadingGains, OnHeadingLost, Params, ParamsError};
+pub use wave_filter::{WaveEstimate, WaveFilterParams};
 
 use drift_estimator_engine::leeway::LeewayModel;
 use drift_estimator_engine::steer::{SteeringWind, course_to_steer};
@@ -80,6 +90,7 @@ use usv_navmath::angle::{ssa, wrap_2pi};
 use usv_navmath::geodetic::offset_ned;
 use usv_navmath::rhumb::rhumb_inverse;
 use usv_plan::{Abeam, Plan};
+use wave_filter::{Measurement, Note, WaveFilter};
 
 /// How far behind and ahead of the last abeam point the track is searched
 /// each period [m]: far more than a ship runs in a period or a DR drift moves
@@ -299,6 +310,8 @@ pub struct Engine {
     pid: HeadingPid,
     pid_in_charge: bool,
     limiter: RudderLimiter,
+    /// Separates the wave yaw from the heading the loops steer on.
+    wave_filter: WaveFilter,
     track: TrackState,
     last_tick: Option<Time>,
     last_status: Option<Time>,
@@ -330,6 +343,8 @@ impl Engine {
         params.validate()?;
         let gains = params.heading_gains();
         let rate = params.rudder_rate_limit_radps;
+        let wave_filter =
+            WaveFilter::new(params.wave_filter.clone(), params.nomoto_gain_per_s, params.nomoto_time_constant_s);
         Ok(Engine {
             params,
             mode: Mode::Stop,
@@ -350,6 +365,7 @@ impl Engine {
             pid: HeadingPid::new(gains),
             pid_in_charge: false,
             limiter: RudderLimiter::new(rate),
+            wave_filter,
             track: TrackState::default(),
             last_tick: None,
             last_status: None,
@@ -373,6 +389,17 @@ impl Engine {
     /// Why the controller is in its mode (empty when as commanded).
     pub fn mode_reason(&self) -> &str {
         &self.reason
+    }
+
+    /// The wave filter's last estimate: low-frequency heading and rate, wave
+    /// yaw, encounter frequency (`None` when it is off or has no heading).
+    pub fn wave_estimate(&self) -> Option<WaveEstimate> {
+        self.wave_filter.estimate().filter(|_| self.params.wave_filter.enabled)
+    }
+
+    /// Readings the wave filter did not use, and its restarts.
+    pub fn wave_filter_counts(&self) -> (u64, u64) {
+        (self.wave_filter.refused(), self.wave_filter.restarts())
     }
 
     /// Applies one input at `now` and returns what to publish.
@@ -540,6 +567,43 @@ impl Engine {
         self.fresh(self.heading, |h| h.at, now, self.params.heading_timeout_s)
     }
 
+    /// The heading to hold or to start an order from: the wave filter's
+    /// low-frequency heading when it has one, else the gyro's — not the
+    /// wave's yaw of the moment.
+    fn steady_heading_rad(&self, h: &HeadingSample) -> f64 {
+        self.wave_estimate().map_or(h.heading_rad, |e| e.heading_rad)
+    }
+
+    /// The heading sample the loops steer on this period: through the wave
+    /// filter when it is on (its low-frequency heading and rate), else as read.
+    fn filter_heading(&mut self, raw: Option<HeadingSample>, dt: f64, out: &mut Vec<Output>) -> Option<HeadingSample> {
+        if !self.params.wave_filter.enabled {
+            return raw;
+        }
+        let Some(h) = raw else {
+            self.wave_filter.lose();
+            return None;
+        };
+        let m = Measurement { heading_rad: h.heading_rad, rate_radps: h.rate_radps, time_s: h.at.as_secs_f64() };
+        let (estimate, notes) = self.wave_filter.step(m, self.limiter.last_rad(), dt);
+        for n in notes {
+            match n {
+                Note::Refused(reason) => {
+                    out.push(Output::Rejected { what: "sensors/heading (wave filter)".into(), reason })
+                }
+                Note::Restarted(why) => {
+                    out.push(Output::Event { level: Level::Warning, text: format!("wave filter restarted: {why}") })
+                }
+            }
+        }
+        match estimate {
+            Some(e) if e.heading_rad.is_finite() && e.rate_radps.is_finite() => {
+                Some(HeadingSample { heading_rad: e.heading_rad, rate_radps: Some(e.rate_radps), at: h.at })
+            }
+            _ => Some(h),
+        }
+    }
+
     fn log_now(&self, now: Time) -> Option<LogSample> {
         self.fresh(self.log, |l| l.at, now, self.params.log_timeout_s)
     }
@@ -608,10 +672,11 @@ impl Engine {
                 let Some(h) = heading else {
                     return refuse(self, out, "no valid heading".into());
                 };
-                let target = if c.heading_rad.is_finite() { wrap_2pi(c.heading_rad) } else { h.heading_rad };
+                let steady = self.steady_heading_rad(&h);
+                let target = if c.heading_rad.is_finite() { wrap_2pi(c.heading_rad) } else { steady };
                 self.heading_target_rad = target;
                 if self.mode != Mode::Heading && self.mode != Mode::Track {
-                    self.heading_order_rad = Some(h.heading_rad);
+                    self.heading_order_rad = Some(steady);
                 }
             }
             Mode::Track => {
@@ -629,7 +694,8 @@ impl Engine {
                     Ok(ab) => {
                         self.start_track(&ab);
                         if self.mode != Mode::Heading && self.mode != Mode::Track {
-                            self.heading_order_rad = heading.map(|h| h.heading_rad);
+                            let steady = heading.map(|h| self.steady_heading_rad(&h));
+                            self.heading_order_rad = steady;
                         }
                     }
                     Err(why) => return refuse(self, out, why),
@@ -663,7 +729,7 @@ impl Engine {
         if ab.track.xte_m.abs() > p.approach_max_xte_m {
             return Err(format!("XTE {:.0} m exceeds {:.0} m", ab.track.xte_m, p.approach_max_xte_m));
         }
-        let dh = ssa(h.heading_rad - ab.track.course_rad);
+        let dh = ssa(self.steady_heading_rad(&h) - ab.track.course_rad);
         if dh.abs() > p.approach_max_heading_difference_rad {
             return Err(format!(
                 "heading {:.1}° off the track course (limit {:.1}°)",
@@ -685,7 +751,7 @@ impl Engine {
     }
 
     fn fall_back_to_heading(&mut self, why: &str, level: Level, out: &mut Vec<Output>) {
-        let hold = self.heading_order_rad.or(self.heading.map(|h| h.heading_rad));
+        let hold = self.heading_order_rad.or(self.heading.map(|h| self.steady_heading_rad(&h)));
         match hold {
             Some(hd) => {
                 self.heading_target_rad = hd;
@@ -714,7 +780,8 @@ impl Engine {
             }
         };
         self.last_tick = Some(now);
-        let heading = self.heading_now(now);
+        let raw = self.heading_now(now);
+        let heading = self.filter_heading(raw, dt, out);
         let position = self.position_now(now, heading);
         self.report_transitions(heading.is_some(), position.map(|p| p.source), out);
 

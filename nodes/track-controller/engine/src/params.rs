@@ -2,6 +2,7 @@
 //! radians, every field with its range, unknown keys rejected, checked by
 //! [`Params::validate`] (all problems at once).
 
+use crate::wave_filter::WaveFilterParams;
 use serde::{Deserialize, Serialize};
 use usv_navmath::Ellipsoid;
 
@@ -63,6 +64,9 @@ pub struct Params {
     /// Largest rate of change of the heading order in heading hold [rad/s], > 0
     /// (29°/min for one type-approved pilot).
     pub heading_order_rate_limit_radps: f64,
+    /// Wave filtering of the heading the heading loop steers on
+    /// ([`crate::wave_filter`]): `wave_filter.enabled`, its frequency range, ...
+    pub wave_filter: WaveFilterParams,
 
     // --- track guidance on legs (seed 001, methods.md §3) -------------------
     /// Observation interval Δt_obs [s], > 0: the drift angle γ is measured
@@ -152,6 +156,7 @@ impl Default for Params {
             hard_over_rad: 35f64.to_radians(),
             rudder_rate_limit_radps: 2.3f64.to_radians(),
             heading_order_rate_limit_radps: (29f64 / 60.0).to_radians(),
+            wave_filter: WaveFilterParams::default(),
             observation_interval_s: 30.0,
             min_lookahead_m: 300.0,
             max_intercept_angle_rad: 30f64.to_radians(),
@@ -262,6 +267,7 @@ impl Params {
         }
         let dr = self.dead_reckoning_limit_s;
         check("dead_reckoning_limit_s", dr, dr >= 0.0, ">= 0");
+        errors.extend(self.wave_filter.problems(w));
         if let Err(e) = self.ellipsoid.validate() {
             errors.push(format!("ellipsoid: {e}"));
         }

@@ -29,53 +29,8 @@ use usv_msgs::usv::{CgState, ControlCommand, CurrentEstimate, Trajectory};
 use usv_navmath::angle::wrap_2pi;
 use usv_navmath::{Ellipsoid, GeoPoint};
 use vessel_sim_model::{
-    Current, Environment, InitialState, Inputs, NoiseSigmas, SensorConfig, Sensors, SetDrift, ShipParams, Vessel,
+    Current, Environment, InitialState, Inputs, NoiseSigmas, SensorConfig, Sensors, SetDrift, Vessel,
 };
-
-const DT: f64 = 0.2;
-
-/// The example ship's reference speed (15.9 kn) and length.
-const SPEED: f64 = 15.9 * 1852.0 / 3600.0;
-const LENGTH: f64 = 183.0;
-
-/// The simulator's ship, fitted to the planner's turning rows (see the module doc).
-fn sim_ship() -> ShipParams {
-    let ship = example_ship();
-    let at = ship.at_draught(10.0).expect("draught");
-    let (d5, d10, d15) = (5f64.to_radians(), 10f64.to_radians(), 15f64.to_radians());
-    let m5 = at.turn_model(d5, SPEED).expect("5° row");
-    let m15 = at.turn_model(d15, SPEED).expect("15° row");
-    let r10 = at.turn_model(d10, SPEED).expect("10° row").a_omega_rad_s;
-    // K and α from r + α·r³ = K·δ at 5° and 15°, T1/T2 from 5°, T3 = 0, and
-    // the speed loss in the turn the planner assumes (steady speed ratio at
-    // 10°): the fit vessel-sim uses for a planner ship file.
-    use vessel_sim_model::{SteadyTurn, TurnSpeedLoss, TurningRow};
-    let mut p = ShipParams::from_turning_rows(
-        LENGTH,
-        SPEED,
-        TurningRow { rudder_rad: d5, steady_rate_radps: m5.a_omega_rad_s, t1_s: m5.t1_s, t2_s: m5.t2_s },
-        SteadyTurn { rudder_rad: d15, steady_rate_radps: m15.a_omega_rad_s },
-        TurnSpeedLoss { rudder_rad: d10, steady_rate_radps: r10, speed_ratio: at.steady_speed_ratio(d10) },
-    )
-    .expect("turning rows fit");
-    p.name = "example 2100 TEU (Nomoto fitted to the ship file)".into();
-    p
-}
-
-/// Controller parameters for this ship: first-order Nomoto K, T for the PID.
-fn controller_params() -> Params {
-    let s = sim_ship();
-    Params {
-        nomoto_gain_per_s: s.nomoto.k_per_s,
-        nomoto_time_constant_s: s.nomoto.t1_s + s.nomoto.t2_s - s.nomoto.t3_s,
-        // Look-ahead U·Δt_obs (245 m, 1.3 L) rather than the default floor.
-        min_lookahead_m: 200.0,
-        // A heading loop of 63 s period: the track loop (Δ/U = 30 s) needs
-        // an inner loop quicker than the default 0.05 rad/s gives.
-        heading_natural_frequency_radps: 0.1,
-        ..Params::default()
-    }
-}
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Law {
@@ -102,6 +57,9 @@ struct Sample {
     xte_m: f64,
     rudder_rad: f64,
     segment_kind: u8,
+    /// The engine is in track mode (not past the end of the plan, where it
+    /// holds the last heading and the XTE is no longer its business).
+    tracking: bool,
 }
 
 struct Loop {
@@ -254,11 +212,13 @@ impl Loop {
             .plan
             .abeam_along(&ell, &truth, ab.along_m - 500.0, ab.along_m + 500.0)
             .map_or(f64::NAN, |a| a.track.xte_m);
+        let tracking = self.law == Law::Los || self.engine.mode() == track_controller_engine::Mode::Track;
         self.samples.push(Sample {
             t_s: self.t,
             xte_m: xte,
             rudder_rad: self.rudder_order,
             segment_kind: ab.segment_kind,
+            tracking,
         });
         self.vessel.step(&Inputs::rudder(self.rudder_order), DT).expect("sim step");
         self.t += DT;
@@ -396,7 +356,10 @@ fn follows_a_60_degree_turn_without_overshooting_the_next_leg() {
             let arc_samples: Vec<&Sample> = l.samples.iter().filter(|s| s.segment_kind == 1).collect();
             assert!(!arc_samples.is_empty(), "the ship never reached the arc");
             let t_end_arc = arc_samples.last().map_or(0.0, |s| s.t_s);
-            let leg2: Vec<&Sample> = l.samples.iter().filter(|s| s.t_s > t_end_arc).collect();
+            // Leg 2 until the end of the plan (at about 1830 s: past it the
+            // controller holds the last heading and the line is not followed).
+            let leg2: Vec<&Sample> = l.samples.iter().filter(|s| s.t_s > t_end_arc && s.tracking).collect();
+            assert!(leg2.len() > 4000, "leg 2 sailed for {} s only", leg2.len() as f64 * DT);
             let max_arc = arc_samples.iter().map(|s| s.xte_m.abs()).fold(0.0, f64::max);
             let max_leg2 = leg2.iter().map(|s| s.xte_m.abs()).fold(0.0, f64::max);
             let tail = &leg2[leg2.len().saturating_sub(1500)..];

@@ -321,7 +321,13 @@ proptest! {
 
 #[test]
 fn dead_reckoning_keeps_the_last_observable_current_for_the_position_and_the_feed_forward() {
-    let mut e = engaged(Params::default(), 0.0);
+    // The gyro below holds 000 whatever the rudder does, which no ship does:
+    // the wave filter's Nomoto model rightly doubts it and puts a few tenths
+    // of a degree into the heading it steers on for a minute. What is judged
+    // here is the dead reckoning, on the heading as read.
+    let mut params = Params::default();
+    params.wave_filter.enabled = false;
+    let mut e = engaged(params, 0.0);
     // 0.5 m/s setting east across the northbound leg, observable while the GNSS is there.
     feed(&mut e, Input::Drift(Box::new(drift(time(100.0), 0.0, 0.5, 0.0))), 100.0);
     let mut last = None;

@@ -184,6 +184,19 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
                                     KeyValue::new("inputs_rejected", rejected),
                                     KeyValue::new("orders_failed", rudder_pub.failures() + heading_pub.failures()),
                                 ];
+                                // The wave filter's picture of the sea (not on control/status, whose message has no field for it).
+                                match engine.wave_estimate() {
+                                    Some(w) => {
+                                        let period_s = std::f64::consts::TAU / w.frequency_radps;
+                                        values.push(KeyValue::new("wave_period_s", format!("{period_s:.1}")));
+                                        let rms_deg = w.wave_yaw_rms_rad.to_degrees();
+                                        values.push(KeyValue::new("wave_yaw_rms_deg", format!("{rms_deg:.2}")));
+                                    }
+                                    None => values.push(KeyValue::new("wave_filter", if engine.params().wave_filter.enabled { "no heading" } else { "off" })),
+                                }
+                                let (refused, restarts) = engine.wave_filter_counts();
+                                values.push(KeyValue::new("wave_filter_refused", refused));
+                                values.push(KeyValue::new("wave_filter_restarts", restarts));
                                 if let Some((level, text)) = &last_event {
                                     values.push(KeyValue::new("last_event", format!("{level:?}: {text}")));
                                 }
@@ -245,6 +258,43 @@ mod tests {
         let back: NodeParams =
             usv_node::params::from_str(&text, Path::new("controller.yaml"), "/usv", NODE_NAME).unwrap();
         assert_eq!(back, NodeParams::default(), "{text}");
+    }
+
+    #[test]
+    fn the_default_parameter_file_loads_with_its_wave_filter() {
+        let file =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../launch-scripts/params/default/track_controller.yaml");
+        let p: NodeParams = usv_node::params::load(Some(&file), "/usv", NODE_NAME).unwrap_or_else(|e| panic!("{e}"));
+        assert!(p.engine.wave_filter.enabled);
+        assert_eq!(
+            p.engine.wave_filter,
+            track_controller_engine::WaveFilterParams {
+                rudder_lag_ratio: 0.1667,
+                model_noise_radps2: 0.00003,
+                rudder_bias_noise_radps: 0.0017,
+                heading_noise_rad: 0.0035,
+                rate_noise_radps: 0.00087,
+                ..Default::default()
+            }
+        );
+    }
+
+    #[test]
+    fn the_wave_filter_keys_are_read_from_their_section() {
+        let text = format!(
+            "{NODE_NAME}:\n  ros__parameters:\n    wave_filter:\n      enabled: false\n      min_frequency_radps: 0.4\n"
+        );
+        let p: NodeParams = usv_node::params::from_str(&text, Path::new("c.yaml"), "/usv", NODE_NAME).unwrap();
+        assert!(!p.engine.wave_filter.enabled);
+        assert_eq!(p.engine.wave_filter.min_frequency_radps, 0.4);
+        assert_eq!(p.engine.wave_filter.max_frequency_radps, 1.5);
+        let bad = format!("{NODE_NAME}:\n  ros__parameters:\n    wave_filter: {{enable: true}}\n");
+        assert!(usv_node::params::from_str::<NodeParams>(&bad, Path::new("c.yaml"), "/usv", NODE_NAME).is_err());
+        let out_of_range =
+            format!("{NODE_NAME}:\n  ros__parameters:\n    wave_filter: {{min_frequency_radps: 0.01}}\n");
+        assert!(
+            usv_node::params::from_str::<NodeParams>(&out_of_range, Path::new("c.yaml"), "/usv", NODE_NAME).is_err()
+        );
     }
 
     #[test]

@@ -6,7 +6,7 @@ use planner_engine::geometry::LegGeometry;
 use planner_engine::plan::{PlanSettings, plan};
 use planner_engine::route::{LegSpec, Route, Waypoint};
 use planner_engine::{Ship, wire};
-use track_controller_engine::{Engine, Input, Output, Params};
+use track_controller_engine::{Engine, Input, Output, Params, WaveFilterParams};
 use usv_msgs::builtin_interfaces::Time;
 use usv_msgs::std_msgs::Header;
 use usv_msgs::usv::{
@@ -14,12 +14,66 @@ use usv_msgs::usv::{
 };
 use usv_navmath::rhumb::rhumb_direct;
 use usv_navmath::{Ellipsoid, GeoPoint};
+use vessel_sim_model::ShipParams;
 
 /// Engine time 0 [s since epoch]; plans start then.
 pub const T0: f64 = 1_700_000_000.0;
 
 pub fn time(t: f64) -> Time {
     Time::from_secs_f64(T0 + t)
+}
+
+/// Control period of the closed-loop tests [s].
+pub const DT: f64 = 0.2;
+
+/// The example ship's reference speed (15.9 kn) and length.
+pub const SPEED: f64 = 15.9 * 1852.0 / 3600.0;
+pub const LENGTH: f64 = 183.0;
+
+/// The simulator's ship for the closed-loop tests: vessel-sim-model's
+/// second-order Nomoto with Norrbin's term fitted to the planner's turning
+/// rows of the example ship (see closed_loop.rs).
+pub fn sim_ship() -> ShipParams {
+    let ship = example_ship();
+    let at = ship.at_draught(10.0).expect("draught");
+    let (d5, d10, d15) = (5f64.to_radians(), 10f64.to_radians(), 15f64.to_radians());
+    let m5 = at.turn_model(d5, SPEED).expect("5° row");
+    let m15 = at.turn_model(d15, SPEED).expect("15° row");
+    let r10 = at.turn_model(d10, SPEED).expect("10° row").a_omega_rad_s;
+    // K and α from r + α·r³ = K·δ at 5° and 15°, T1/T2 from 5°, T3 = 0, and
+    // the speed loss in the turn the planner assumes (steady speed ratio at
+    // 10°): the fit vessel-sim uses for a planner ship file.
+    use vessel_sim_model::{SteadyTurn, TurnSpeedLoss, TurningRow};
+    let mut p = ShipParams::from_turning_rows(
+        LENGTH,
+        SPEED,
+        TurningRow { rudder_rad: d5, steady_rate_radps: m5.a_omega_rad_s, t1_s: m5.t1_s, t2_s: m5.t2_s },
+        SteadyTurn { rudder_rad: d15, steady_rate_radps: m15.a_omega_rad_s },
+        TurnSpeedLoss { rudder_rad: d10, steady_rate_radps: r10, speed_ratio: at.steady_speed_ratio(d10) },
+    )
+    .expect("turning rows fit");
+    p.name = "example 2100 TEU (Nomoto fitted to the ship file)".into();
+    p
+}
+
+/// Controller parameters for this ship: first-order Nomoto K, T for the PID.
+pub fn controller_params() -> Params {
+    let s = sim_ship();
+    Params {
+        nomoto_gain_per_s: s.nomoto.k_per_s,
+        nomoto_time_constant_s: s.nomoto.t1_s + s.nomoto.t2_s - s.nomoto.t3_s,
+        // Look-ahead U·Δt_obs (245 m, 1.3 L) rather than the default floor.
+        min_lookahead_m: 200.0,
+        // A heading loop of 63 s period: the track loop (Δ/U = 30 s) needs
+        // an inner loop quicker than the default 0.05 rad/s gives.
+        heading_natural_frequency_radps: 0.1,
+        // The wave filter's model answers the rudder through the ship's T2 too.
+        wave_filter: WaveFilterParams {
+            rudder_lag_ratio: s.nomoto.t2_s / (s.nomoto.t1_s + s.nomoto.t2_s - s.nomoto.t3_s),
+            ..WaveFilterParams::default()
+        },
+        ..Params::default()
+    }
 }
 
 pub fn example_ship() -> Ship {
@@ -36,6 +90,11 @@ pub fn origin() -> GeoPoint {
 /// A route from `origin()` by legs of (course [deg], length [m]), planned
 /// for the example ship at `speed_mps`, no braking, limits `xtd_m` both sides.
 pub fn planned(legs: &[(f64, f64)], speed_mps: f64, xtd_m: f64) -> Trajectory {
+    planned_for(&example_ship(), 10.0, legs, speed_mps, xtd_m)
+}
+
+/// [`planned`] with the turning model of another ship file, at a draught.
+pub fn planned_for(ship: &Ship, draught_m: f64, legs: &[(f64, f64)], speed_mps: f64, xtd_m: f64) -> Trajectory {
     let ell = Ellipsoid::WGS84;
     let mut p = origin();
     let leg = LegSpec {
@@ -60,13 +119,13 @@ pub fn planned(legs: &[(f64, f64)], speed_mps: f64, xtd_m: f64) -> Trajectory {
     }
     let route = Route { name: "test".into(), source: "test".into(), waypoints, warnings: vec![] };
     let settings = PlanSettings {
-        draught_m: Some(10.0),
+        draught_m: Some(draught_m),
         default_speed_mps: Some(speed_mps),
         default_xtd_m: xtd_m,
         braking: None,
         ..PlanSettings::default()
     };
-    let made = plan(&route, &example_ship(), &settings).expect("the test route plans");
+    let made = plan(&route, ship, &settings).expect("the test route plans");
     wire::trajectory_msg(&made, &route, "test-plan", 1, time(0.0))
 }
 
