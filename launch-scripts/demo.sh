@@ -43,6 +43,8 @@ while [ $# -gt 0 ]; do
   esac
 done
 
+. "$here/build-deps.sh"
+ensure_build_deps
 echo "== building (release)"
 cargo build --release --workspace --bins --locked
 

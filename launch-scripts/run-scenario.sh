@@ -69,6 +69,8 @@ done
 [ -f "$scenario" ] || { echo "run-scenario: no scenario file $scenario" >&2; exit 2; }
 if [ -z "$bin_dir" ]; then
   bin_dir="$repo/target/release"
+  . "$here/build-deps.sh"
+  ensure_build_deps
   (cd "$repo" && cargo build --release --workspace --bins --locked)
 fi
 for b in vessel-sim vessel-bag shore-post; do

@@ -3,7 +3,13 @@
 #
 #   run-vessel.sh [--params-dir DIR] [--namespace NS] [--domain ID]
 #                 [--log-dir DIR] [--bin-dir DIR] [--nodes "a b"]
-#                 [--dds-interface ADDR] [-- EXTRA SENSOR-BRIDGE ARGS]
+#                 [--dds-interface ADDR] [--keystore DIR]
+#                 [-- EXTRA SENSOR-BRIDGE ARGS]
+#
+# --keystore DIR runs every node with DDS Security (ROS_SECURITY_ENABLE=true,
+# ROS_SECURITY_KEYSTORE=DIR, strategy Enforce; each node's enclave is
+# /<namespace>/<node>, made by make-keystore.sh); without it the nodes run
+# unsecured and say so on /diagnostics.
 #
 # Each node gets <params-dir>/<node>.yaml when it exists (ROS 2 parameter
 # file), writes its log to <log-dir>/<node>.log, and is restarted with
@@ -24,6 +30,7 @@ bin_dir="$repo/target/release"
 nodes="sensor_bridge cg_reducer planner drift_estimator deviation_alarm track_controller vessel_link traffic_monitor safety_monitor"
 dds_interfaces=${USV_DDS_INTERFACES:-}
 bridge_extra=()
+keystore=""
 
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -34,8 +41,9 @@ while [ $# -gt 0 ]; do
     --bin-dir) bin_dir=$2; shift 2 ;;
     --nodes) nodes=$2; shift 2 ;;
     --dds-interface) dds_interfaces=${dds_interfaces:+$dds_interfaces,}$2; shift 2 ;;
+    --keystore) keystore=$2; shift 2 ;;
     --) shift; bridge_extra=("$@"); break ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "run-vessel: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -45,6 +53,10 @@ export ROS_DOMAIN_ID=$domain
 export USV_NAMESPACE=$namespace
 [ -n "$dds_interfaces" ] && export USV_DDS_INTERFACES=$dds_interfaces
 export ROS_DISTRO=${ROS_DISTRO:-jazzy}
+if [ -n "$keystore" ]; then
+  [ -d "$keystore/enclaves" ] || { echo "run-vessel: --keystore $keystore: no enclaves/ (make-keystore.sh makes it)" >&2; exit 2; }
+  export ROS_SECURITY_ENABLE=true ROS_SECURITY_KEYSTORE=$(cd "$keystore" && pwd) ROS_SECURITY_STRATEGY=Enforce
+fi
 
 say() { echo "[run-vessel $(date -u +%H:%M:%S)] $*" | tee -a "$log_dir/supervisor.log" >&2; }
 

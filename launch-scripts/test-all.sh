@@ -19,6 +19,10 @@ echo "== setup: system packages"
 need=()
 command -v ip >/dev/null || need+=(iproute2)
 command -v tcpdump >/dev/null || need+=(tcpdump)
+# OpenSSL for DDS Security (ros2-client's `security` feature links it); openssl
+# itself makes the test keystores (launch-scripts/make-keystore.sh).
+{ command -v pkg-config >/dev/null && pkg-config --exists openssl; } || need+=(libssl-dev pkg-config)
+command -v openssl >/dev/null || need+=(openssl)
 if [ ${#need[@]} -gt 0 ]; then
   if [ "$(id -u)" = 0 ]; then
     apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need[@]}" >/dev/null

@@ -179,6 +179,8 @@ fn test_node_args(namespace: &str) -> usv_node::CommonArgs {
         use_sim_time: false,
         print_defaults: false,
         interface: false,
+        keystore: None,
+        enclave: None,
     }
 }
 

@@ -36,6 +36,18 @@ pub struct CommonArgs {
     )]
     pub use_sim_time: bool,
 
+    /// DDS Security keystore (SROS2 layout: `make-keystore.sh`); the node
+    /// joins with the enclave `KEYSTORE/enclaves/<enclave>`. Without it (and
+    /// without ROS_SECURITY_ENABLE=true + ROS_SECURITY_KEYSTORE) the node
+    /// runs unsecured, and says so loudly.
+    #[arg(long, value_name = "DIR")]
+    pub keystore: Option<PathBuf>,
+
+    /// The enclave in the keystore (default `/<namespace>/<node>`, e.g.
+    /// /usv/track_controller); ROS_SECURITY_ENCLAVE_OVERRIDE wins over it.
+    #[arg(long, value_name = "PATH")]
+    pub enclave: Option<String>,
+
     /// Print this node's parameters with their default values as a ROS 2
     /// parameter file, and exit.
     #[arg(long)]

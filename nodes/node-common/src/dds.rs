@@ -3,6 +3,7 @@
 
 use crate::cli::{CommonArgs, ros_domain_id};
 use crate::clock::Clock;
+use crate::security::{self, SecurityState};
 use futures::{Stream, StreamExt};
 use ros2_client::dds::rustdds::{self, DomainParticipantBuilder};
 use ros2_client::{
@@ -39,6 +40,8 @@ pub struct NodeHandle {
     pub context: Context,
     pub namespace: String,
     pub name: String,
+    /// With DDS Security or not (every node reports it on /diagnostics).
+    pub security: SecurityState,
 }
 
 impl NodeHandle {
@@ -48,9 +51,34 @@ impl NodeHandle {
         Self::with_domain(name, args, domain_id)
     }
 
+    /// As [`NodeHandle::new`], with the enclave to use by default (see
+    /// [`NodeHandle::with_domain_and_enclave`]).
+    pub fn new_in_enclave(
+        name: &str,
+        args: &CommonArgs,
+        default_enclave: &str,
+    ) -> Result<NodeHandle, crate::StartError> {
+        let domain_id = ros_domain_id().map_err(crate::StartError::Dds)?;
+        Self::with_domain_and_enclave(name, args, domain_id, default_enclave)
+    }
+
     /// As [`NodeHandle::new`], on an explicit domain (tests, tools).
     pub fn with_domain(name: &str, args: &CommonArgs, domain_id: u16) -> Result<NodeHandle, crate::StartError> {
+        Self::with_domain_and_enclave(name, args, domain_id, &security::default_enclave(&args.namespace, name))
+    }
+
+    /// As [`NodeHandle::with_domain`], with the enclave to use when neither
+    /// `--enclave` nor ROS_SECURITY_ENCLAVE_OVERRIDE names one (a shore post
+    /// is `/shore/<post id>`, not a node of the vessel).
+    pub fn with_domain_and_enclave(
+        name: &str,
+        args: &CommonArgs,
+        domain_id: u16,
+        default_enclave: &str,
+    ) -> Result<NodeHandle, crate::StartError> {
         let dds = |e: String| crate::StartError::Dds(e);
+        let plan = security::plan(args, default_enclave, |k| std::env::var(k).ok())
+            .map_err(|e| crate::StartError::Other(format!("DDS security: {e}")))?;
         // RustDDS warns at start when ROS_DISTRO is unset; say which distribution
         // the wire format follows instead of leaving every log with a warning.
         if std::env::var_os("ROS_DISTRO").is_none() {
@@ -62,15 +90,33 @@ impl NodeHandle {
         if !args.dds_interfaces.is_empty() {
             builder = builder.with_only_networks(args.dds_interfaces.iter().copied());
         }
-        let participant = builder.build().map_err(|e| dds(format!("participant on domain {domain_id}: {e:?}")))?;
+        if let Some(files) = plan.config_files() {
+            builder = builder.builtin_security(files);
+        }
+        let participant = builder.build().map_err(|e| match &plan.state {
+            SecurityState::Secured { keystore, enclave } => dds(format!(
+                "secured participant on domain {domain_id} (keystore {}, enclave {enclave}): {e:?}",
+                keystore.display()
+            )),
+            SecurityState::Off { .. } => dds(format!("participant on domain {domain_id}: {e:?}")),
+        })?;
         let context = Context::from_domain_participant(participant).map_err(|e| dds(format!("{e:?}")))?;
         let node_name = NodeName::new(&args.namespace, name)
             .map_err(|e| dds(format!("node name {}/{name}: {e:?}", args.namespace)))?;
         let node = context
             .new_node(node_name, NodeOptions::new().enable_rosout(true).start_parameter_services(false))
             .map_err(|e| dds(format!("{e:?}")))?;
-        tracing::info!(node = name, namespace = %args.namespace, domain_id, interfaces = ?args.dds_interfaces, "joined DDS");
-        Ok(NodeHandle { node, context, namespace: args.namespace.clone(), name: name.to_owned() })
+        match &plan.state {
+            SecurityState::Secured { keystore, enclave } => tracing::info!(
+                node = name, namespace = %args.namespace, domain_id, interfaces = ?args.dds_interfaces,
+                keystore = %keystore.display(), enclave, "joined DDS with DDS Security"
+            ),
+            SecurityState::Off { why } => {
+                tracing::info!(node = name, namespace = %args.namespace, domain_id, interfaces = ?args.dds_interfaces, "joined DDS");
+                tracing::warn!(why = %why, "{}", security::OFF_WARNING);
+            }
+        }
+        Ok(NodeHandle { node, context, namespace: args.namespace.clone(), name: name.to_owned(), security: plan.state })
     }
 
     /// A second node of the same name in another namespace, on this node's
@@ -84,7 +130,13 @@ impl NodeHandle {
             .context
             .new_node(node_name, NodeOptions::new().enable_rosout(true).start_parameter_services(false))
             .map_err(|e| dds(format!("{e:?}")))?;
-        Ok(NodeHandle { node, context: self.context.clone(), namespace: namespace.to_owned(), name: self.name.clone() })
+        Ok(NodeHandle {
+            node,
+            context: self.context.clone(),
+            namespace: namespace.to_owned(),
+            name: self.name.clone(),
+            security: self.security.clone(),
+        })
     }
 
     fn ros_topic<M: RosMessage>(&mut self, topic: &Topic<M>) -> Result<rustdds::Topic, crate::StartError> {

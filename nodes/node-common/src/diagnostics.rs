@@ -3,6 +3,7 @@
 //! hardware id, counters as key/value pairs.
 
 use crate::dds::{NodeHandle, TopicPublisher};
+use crate::security::{self, SecurityState};
 use usv_msgs::builtin_interfaces::Time;
 use usv_msgs::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
 use usv_msgs::std_msgs::Header;
@@ -12,6 +13,7 @@ pub struct DiagnosticsPublisher {
     publisher: TopicPublisher<DiagnosticArray>,
     node_name: String,
     hardware_id: String,
+    security: SecurityState,
 }
 
 impl DiagnosticsPublisher {
@@ -20,6 +22,7 @@ impl DiagnosticsPublisher {
             publisher: node.publisher(&topics::DIAGNOSTICS)?,
             node_name: node.name.clone(),
             hardware_id: node.namespace.clone(),
+            security: node.security.clone(),
         })
     }
 
@@ -40,8 +43,38 @@ impl DiagnosticsPublisher {
         }
     }
 
-    pub fn publish(&self, now: Time, status: Vec<DiagnosticStatus>) {
+    /// Publishes `status` and, from every node, how it joined DDS: a node
+    /// without DDS Security says so on every report (WARN), not only in its
+    /// start-up log.
+    pub fn publish(&self, now: Time, mut status: Vec<DiagnosticStatus>) {
+        status.push(self.security_status());
         self.publisher.publish(DiagnosticArray { header: Header::new(now, ""), status });
+    }
+
+    /// How this node joined DDS.
+    pub fn security(&self) -> &SecurityState {
+        &self.security
+    }
+
+    fn security_status(&self) -> DiagnosticStatus {
+        match &self.security {
+            SecurityState::Secured { keystore, enclave } => self.status(
+                DiagnosticStatus::OK,
+                "security",
+                format!("DDS security on: enclave {enclave}"),
+                vec![
+                    KeyValue::new("enabled", true),
+                    KeyValue::new("enclave", enclave.as_str()),
+                    KeyValue::new("keystore", keystore.display().to_string()),
+                ],
+            ),
+            SecurityState::Off { why } => self.status(
+                DiagnosticStatus::WARN,
+                "security",
+                security::OFF_WARNING,
+                vec![KeyValue::new("enabled", false), KeyValue::new("why", why.as_str())],
+            ),
+        }
     }
 }
 

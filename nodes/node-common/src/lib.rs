@@ -4,6 +4,7 @@
 //! a process needs around it lives here, once: command line, ROS 2 parameter
 //! files, the DDS participant (restricted to the configured interfaces),
 //! publishers and subscriptions built from the topic table in `usv_msgs::topics`,
+//! DDS Security (keystore, enclave, the watch on refused participants),
 //! `/diagnostics`, `tracing` logs, the wall clock, and SIGINT/SIGTERM.
 
 pub mod cli;
@@ -12,6 +13,7 @@ pub mod dds;
 pub mod diagnostics;
 pub mod logging;
 pub mod params;
+pub mod security;
 pub mod shutdown;
 
 pub use cli::CommonArgs;

@@ -173,8 +173,12 @@ fn run(args: &Args) -> Result<i32, usv_node::StartError> {
         return Err(other(format!("--plain {plain_period}: seconds, ≥ 0")));
     }
 
-    let first =
-        NodeHandle::new(NODE_NAME, &usv_node::CommonArgs { namespace: vessels[0].clone(), ..args.common.clone() })?;
+    // A post is not a node of the vessel: its identity in the keystore is its post id.
+    let first = NodeHandle::new_in_enclave(
+        NODE_NAME,
+        &usv_node::CommonArgs { namespace: vessels[0].clone(), ..args.common.clone() },
+        &format!("/shore/{}", args.post_id),
+    )?;
     let mut nodes = vec![first];
     for ns in &vessels[1..] {
         let n = nodes[0].sibling(ns)?;

@@ -81,6 +81,15 @@ struct Args {
     /// comma-separated in USV_DDS_INTERFACES); empty means every interface.
     #[arg(long = "dds-interface", value_name = "ADDR", env = "USV_DDS_INTERFACES", value_delimiter = ',')]
     dds_interfaces: Vec<IpAddr>,
+
+    /// DDS Security keystore (as every node's `--keystore`; test equipment
+    /// has its enclave, /<namespace>/vessel_sim, made by make-keystore.sh).
+    #[arg(long, value_name = "DIR")]
+    keystore: Option<PathBuf>,
+
+    /// The enclave in the keystore (default /<namespace>/vessel_sim).
+    #[arg(long, value_name = "PATH")]
+    enclave: Option<String>,
 }
 
 fn main() {
@@ -219,6 +228,8 @@ fn run(args: &Args) -> Result<(), StartError> {
         use_sim_time: false,
         print_defaults: false,
         interface: false,
+        keystore: args.keystore.clone(),
+        enclave: args.enclave.clone(),
     };
     let mut node = NodeHandle::new(NODE_NAME, &common)?;
     let rudder_orders = node.subscription(&topics::CONTROL_RUDDER_ORDER)?;

@@ -12,6 +12,7 @@ use std::time::Duration;
 use usv_msgs::diagnostic_msgs::{DiagnosticStatus, KeyValue};
 use usv_msgs::topics;
 use usv_node::params::{check, engine_part, merged_map, take_key};
+use usv_node::security::{self, AttemptKind};
 use usv_node::{DiagnosticsPublisher, NodeHandle};
 use vessel_link_engine::{Engine, Input, Level, Output, Params, Refusal};
 
@@ -171,7 +172,11 @@ fn run(common: &usv_node::CommonArgs) -> Result<(), usv_node::StartError> {
                     a = alerts_in.next() => a.map(|a| Input::Alerts { stamp: a.header.stamp }),
                     _ = tick.next() => Some(Input::Tick),
                     _ = diag.next() => {
-                        diagnostics.publish(clock.now(), vec![summary(&engine, &diagnostics)]);
+                        for a in security::watch().take_new() {
+                            tracing::error!(kind = a.kind.name(), participant = %a.participant, topic = a.topic.as_deref().unwrap_or(""),
+                                detail = %a.detail, "refused by DDS security: {a}");
+                        }
+                        diagnostics.publish(clock.now(), vec![summary(&engine, &diagnostics), access(&diagnostics)]);
                         None
                     }
                     _ = stop => break,
@@ -227,6 +232,45 @@ fn summary(engine: &Engine, diagnostics: &DiagnosticsPublisher) -> DiagnosticSta
         (DiagnosticStatus::OK, format!("{} holds command; {refused} commands refused", engine.holder().unwrap_or("")))
     };
     diagnostics.status(level, "link", message, values)
+}
+
+/// A refusal stays an ERROR on /diagnostics this long, then a WARN.
+const RECENT_REFUSAL: Duration = Duration::from_secs(60);
+
+/// Who tried to get through DDS Security to the vessel: participants the
+/// security plugins refused (no or a foreign identity, invalid permissions)
+/// and writers or readers their permissions do not allow — counted by kind,
+/// the latest named.
+fn access(diagnostics: &DiagnosticsPublisher) -> DiagnosticStatus {
+    let w = security::watch().snapshot();
+    let total = w.total();
+    let mut values = vec![KeyValue::new("refused_participants_and_endpoints", total)];
+    for k in AttemptKind::ALL {
+        values.push(KeyValue::new(format!("security_{}", k.name()), w.counts.get(&k).copied().unwrap_or(0)));
+    }
+    for (i, a) in w.recent.iter().rev().enumerate() {
+        values.push(KeyValue::new(format!("last_{i}"), a));
+    }
+    let (level, message) = match (total, w.since_last) {
+        // Nobody is refused because everybody is let in.
+        (0, _) if !diagnostics.security().is_secured() => {
+            (DiagnosticStatus::WARN, format!("{}: no participant is checked", security::OFF_WARNING))
+        }
+        (0, _) => (DiagnosticStatus::OK, "no participant refused by DDS security".to_owned()),
+        (n, Some(t)) if t < RECENT_REFUSAL => (
+            DiagnosticStatus::ERROR,
+            format!(
+                "{n} refused by DDS security, latest {:.0} s ago: {}",
+                t.as_secs_f64(),
+                w.recent.last().map(|a| a.to_string()).unwrap_or_default()
+            ),
+        ),
+        (n, _) => (
+            DiagnosticStatus::WARN,
+            format!("{n} refused by DDS security, none in the last {} s", RECENT_REFUSAL.as_secs()),
+        ),
+    };
+    diagnostics.status(level, "access", message, values)
 }
 
 #[cfg(test)]
