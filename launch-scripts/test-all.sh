@@ -7,6 +7,9 @@
 #
 #   launch-scripts/test-all.sh [extra cargo test args]
 #
+# The tests run as concurrent groups (launch-scripts/run-tests.sh); extra
+# arguments make it one plain `cargo test --workspace` with them.
+#
 # Needs root for the namespace (as on CI). Without it, it says so and runs the
 # DDS tests with participants restricted to 127.0.0.1 instead.
 set -euo pipefail
@@ -58,8 +61,8 @@ if [ "$(id -u)" = 0 ] && netns_up "$ns"; then
   [ -z "$foreign" ] || { echo "namespace $ns has links besides lo: $foreign" >&2; exit 1; }
   echo "== tests (inside network namespace $ns: only lo, multicast on)"
   export USV_NETNS="$ns"
-  ip netns exec "$ns" env "PATH=$PATH" cargo test --workspace --locked "$@"
+  ip netns exec "$ns" env "PATH=$PATH" bash "$here/run-tests.sh" "$@"
 else
   echo "!! cannot create a network namespace here: DDS tests run on the host with participants restricted to 127.0.0.1" >&2
-  cargo test --workspace --locked "$@"
+  bash "$here/run-tests.sh" "$@"
 fi

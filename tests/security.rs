@@ -98,18 +98,24 @@ fn rogue_observer(keystore: &Path, observer: &str, rogue: &Path) {
     assert!(status.success());
 }
 
-/// A packet capture of the namespace's loopback while it lives.
+/// A packet capture of the namespace's loopback while it lives, of one DDS
+/// domain's traffic: other tests run beside this one in the namespace
+/// (launch-scripts/run-tests.sh), unsecured on other domains.
 struct Capture {
     child: Child,
     file: PathBuf,
 }
 
 impl Capture {
-    fn start(file: PathBuf) -> Capture {
+    fn start(file: PathBuf, domain: u16) -> Capture {
+        // RTPS port mapping (DDSI-RTPS 2.5 §9.6.1.1, PB 7400, DG 250): every
+        // discovery and user port of domain d lies in 7400 + 250·d + 0..249.
+        let base = 7400 + 250 * u32::from(domain);
+        let filter = format!("udp dst portrange {base}-{}", base + 249);
         let child = Command::new("tcpdump")
             .args(["-i", "lo", "-U", "-s", "0", "-w"])
             .arg(&file)
-            .arg("udp")
+            .arg(&filter)
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
@@ -334,7 +340,7 @@ fn secured_link_obeys_its_post_refuses_every_other_participant_and_hides_positio
     make_keystore(&foreign, &["--vessel", "/usv", "--post", POST, "--domain", &d]);
     rogue_observer(&keystore, "watch", &rogue);
 
-    let capture = Capture::start(dir.join("secured.pcap"));
+    let capture = Capture::start(dir.join("secured.pcap"), domain);
     let graph = start_graph(
         domain,
         &dir,
@@ -511,7 +517,7 @@ fn secured_link_obeys_its_post_refuses_every_other_participant_and_hides_positio
 
     // The control: the same search finds both in an unsecured run.
     let domain = unique_domain();
-    let capture = Capture::start(dir.join("unsecured.pcap"));
+    let capture = Capture::start(dir.join("unsecured.pcap"), domain);
     let plain = start_graph(domain, &dir.join("unsecured"), None, &["sensor_bridge", "cg_reducer"]);
     let monitor = Monitor::start(domain, None);
     assert!(

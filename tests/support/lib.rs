@@ -33,12 +33,35 @@ pub fn require_isolated_dds() {
     );
 }
 
-/// A DDS domain id no other test of this run uses (tests run in parallel).
+/// A DDS domain id no other test on this machine uses while this test
+/// process lives: tests run in parallel within a test binary and several test
+/// binaries at once (launch-scripts/run-tests.sh). Each id is claimed with an
+/// advisory lock on a file in the temporary directory, held until the process
+/// exits (the kernel drops it even after a crash, so nothing goes stale).
 pub fn unique_domain() -> u16 {
     static NEXT: AtomicU16 = AtomicU16::new(0);
+    static HELD: Mutex<Vec<std::fs::File>> = Mutex::new(Vec::new());
+    let dir = std::env::temp_dir().join("usv-nav-test-domains");
+    std::fs::create_dir_all(&dir).expect("domain lock directory");
     let base = (std::process::id() % 100) as u16;
     // Domain ids map to UDP ports 7400 + 250·id; ids up to 232 are valid.
-    (base + NEXT.fetch_add(1, Ordering::Relaxed) * 7) % 200 + 20
+    // A step of 7 is prime to 200, so 200 tries visit every id of 20..220.
+    for _ in 0..200 {
+        let domain = (base + NEXT.fetch_add(1, Ordering::Relaxed) * 7) % 200 + 20;
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(dir.join(format!("{domain}.lock")))
+            .expect("domain lock file");
+        // Locks belong to the open file, so a second claim of the same id by
+        // this process fails too.
+        if file.try_lock().is_ok() {
+            HELD.lock().unwrap_or_else(|e| e.into_inner()).push(file);
+            return domain;
+        }
+    }
+    panic!("all 200 test DDS domains are claimed by running test processes ({})", dir.display());
 }
 
 /// The binary `name` of the build under test (`USV_BIN_DIR`, by default the
