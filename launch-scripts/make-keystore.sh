@@ -11,6 +11,7 @@
 #
 #   make-keystore.sh KEYSTORE [--vessel /usv ...] [--post ID ...] [--observer NAME ...]
 #                    [--domain N] [--days N] [--ca-from OTHER_KEYSTORE] [--new-ca] [--reissue]
+#                    [--shore-only]
 #
 # Enclaves: one per vessel node (/usv/sensor_bridge, ..., /usv/vessel_link)
 # and test equipment (/usv/vessel_sim, /usv/bag_recorder, /usv/bag_player)
@@ -39,6 +40,9 @@
 # certificates and permissions, e.g. after a change of --domain).
 # --ca-from OTHER signs the enclaves made by this run with OTHER's CA
 # instead: a participant whose identity comes from a foreign CA (tests).
+# --shore-only makes only the --post and --observer enclaves, none of the
+# vessels' (their namespaces still bound what posts and observers may do):
+# e.g. a keystore of another CA that holds just a stranger's post.
 # The governance's protection kinds, and why, are stated where it is written.
 set -euo pipefail
 
@@ -53,6 +57,7 @@ days=3650
 ca_from=""
 new_ca=0
 reissue=0
+shore_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --vessel) vessels+=("$2"); shift 2 ;;
@@ -63,6 +68,7 @@ while [ $# -gt 0 ]; do
     --ca-from) ca_from=$2; shift 2 ;;
     --new-ca) new_ca=1; reissue=1; shift ;;
     --reissue) reissue=1; shift ;;
+    --shore-only) shore_only=1; shift ;;
     -h|--help) usage; exit 0 ;;
     -*) echo "make-keystore: unknown option $1" >&2; exit 2 ;;
     *)
@@ -103,10 +109,15 @@ else
   if [ -f "$ca_key" ]; then
     echo "make-keystore: --new-ca: replacing the CA of $keystore; enclaves signed by the old one stop working" >&2
   fi
+  # digitalSignature besides keyCertSign: as permissions CA it signs the
+  # governance and permissions documents (S/MIME), and Cyclone DDS verifies
+  # them with OpenSSL's S/MIME signer check, which refuses a signer without
+  # it ("unsuitable certificate purpose"; RustDDS does not check).
   openssl ecparam -name prime256v1 -out "$work/ec.pem"
   openssl req -x509 -new -newkey param:"$work/ec.pem" -nodes -keyout "$ca_key" -out "$ca_cert" \
     -days "$days" -subj "/CN=usv-nav keystore CA $(basename "$keystore")" \
-    -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,keyCertSign,cRLSign" 2>/dev/null
+    -addext "basicConstraints=critical,CA:TRUE" \
+    -addext "keyUsage=critical,digitalSignature,keyCertSign,cRLSign" 2>/dev/null
 fi
 for role in identity_ca permissions_ca; do
   ln -sf ca.cert.pem "$keystore/public/$role.cert.pem"
@@ -262,6 +273,7 @@ for t in "${ros_pub[@]}"; do ros_p+=("P:$t"); done
 
 echo "make-keystore: enclaves in $keystore/enclaves (CA: $sign_cert)" >&2
 for v in "${vessels[@]}"; do
+  [ $shore_only -eq 0 ] || break
   ns=${v%/}
   for n in $vessel_nodes; do
     deny=("P:rt$ns/shore/*")

@@ -26,11 +26,22 @@ command -v tcpdump >/dev/null || need+=(tcpdump)
 # itself makes the test keystores (launch-scripts/make-keystore.sh).
 { command -v pkg-config >/dev/null && pkg-config --exists openssl; } || need+=(libssl-dev pkg-config)
 command -v openssl >/dev/null || need+=(openssl)
-if [ ${#need[@]} -gt 0 ]; then
-  if [ "$(id -u)" = 0 ]; then
-    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need[@]}" >/dev/null
+# Eclipse Cyclone DDS with its DDS Security plugins, headers and idlc: the
+# independent implementation tests/cyclone_security.rs builds a subscriber
+# against (Debian's 0.10.2; the PyPI wheel has no security plugins).
+# Optional: where they cannot be had, that test says it is skipped and why.
+cyclone=()
+ls /usr/lib/*/libddsc0debian/libdds_security_auth.so >/dev/null 2>&1 || cyclone+=(libddsc0debian)
+[ -f /usr/include/dds/dds.h ] || cyclone+=(cyclonedds-dev)
+command -v idlc >/dev/null || cyclone+=(cyclonedds-tools)
+if [ ${#need[@]} -gt 0 ] || [ ${#cyclone[@]} -gt 0 ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    apt-get update -qq
+    [ ${#need[@]} -eq 0 ] || DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need[@]}" >/dev/null
+    [ ${#cyclone[@]} -eq 0 ] || DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${cyclone[@]}" >/dev/null \
+      || echo "!! could not install ${cyclone[*]}: tests/cyclone_security.rs will be skipped" >&2
   else
-    echo "missing ${need[*]} and not root: install them" >&2
+    echo "missing ${need[*]} ${cyclone[*]} and not root (or no apt-get): install them" >&2
   fi
 fi
 

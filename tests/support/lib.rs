@@ -217,17 +217,32 @@ pub struct Listener<M: usv_msgs::RosMessage> {
 
 impl<M: usv_msgs::RosMessage> Listener<M> {
     pub fn start(topic: usv_msgs::topics::Topic<M>, domain: u16, namespace: &str) -> Listener<M> {
+        Self::start_with(topic, domain, test_node_args(namespace))
+    }
+
+    /// As [`Listener::start`], as a DDS Security participant with `enclave` of `keystore`.
+    pub fn start_secured(
+        topic: usv_msgs::topics::Topic<M>,
+        domain: u16,
+        namespace: &str,
+        keystore: &Path,
+        enclave: &str,
+    ) -> Listener<M> {
+        let mut args = test_node_args(namespace);
+        args.keystore = Some(keystore.to_owned());
+        args.enclave = Some(enclave.to_owned());
+        Self::start_with(topic, domain, args)
+    }
+
+    fn start_with(topic: usv_msgs::topics::Topic<M>, domain: u16, args: usv_node::CommonArgs) -> Listener<M> {
         require_isolated_dds();
         let received = Arc::new(Mutex::new(Vec::new()));
         let stop = Arc::new(std::sync::atomic::AtomicBool::new(false));
         let (r, s) = (received.clone(), stop.clone());
-        let namespace = namespace.to_owned();
         let (ready_tx, ready_rx) = std::sync::mpsc::channel();
         let thread = std::thread::spawn(move || {
-            let node = {
-                let args = test_node_args(&namespace);
-                usv_node::NodeHandle::with_domain(&format!("test_listener_{}", std::process::id()), &args, domain)
-            };
+            let node =
+                usv_node::NodeHandle::with_domain(&format!("test_listener_{}", std::process::id()), &args, domain);
             let mut node = match node {
                 Ok(n) => n,
                 Err(e) => panic!("listener node: {e}"),
